@@ -1,0 +1,51 @@
+"""symplan: optimal robot paths under LTL missions, exactly (Smith, Tůmová, Belta, Rus, IJRR 2011).
+
+The front door::
+
+    import symplan
+    ts = symplan.load_system("system.json")
+    plan = symplan.plan(ts, "GF g & G(u -> X(!u U g))", "u")
+    assert symplan.verify(ts, "GF g & G(u -> X(!u U g))", "u", plan)
+
+Names are imported on first use, so ``import symplan`` stays cheap.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+__version__ = "0.1.0"
+
+_EXPORTS = {
+    "Plan": "symplan.result",
+    "Lasso": "symplan.result",
+    "WeightedTS": "symplan.systems.ts",
+    "load_system": "symplan.systems.json_io",
+    "Buchi": "symplan.automata.buchi",
+    "parse": "symplan.ltl.parse",
+    "translate": "symplan.ltl.translate",
+    "SymplanError": "symplan.errors",
+    "LTLSyntaxError": "symplan.errors",
+    "FormatError": "symplan.errors",
+    "ModelError": "symplan.errors",
+    "UnknownPropositionError": "symplan.errors",
+    "ResourceLimit": "symplan.errors",
+    "Infeasible": "symplan.errors",
+}
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'symplan' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+# ``plan`` and ``verify`` are both modules and functions: bind the functions eagerly, so that
+# ``symplan.plan`` is the function whichever import came first (plan.py imports its engines lazily).
+from .plan import plan  # noqa: E402
+from .verify import verify  # noqa: E402
+
+__all__ = sorted([*_EXPORTS, "plan", "verify"])

@@ -1,0 +1,130 @@
+"""The state-based Büchi automaton (paper, Def. 2.3) with propositional guards on its edges.
+
+An edge ``(src, guard, dst)`` stands for every letter σ ⊆ AP with ``evaluate(guard, σ)``:
+the alphabet 2^AP is never enumerated. States are indices ``0..n-1``; ``names`` are for
+people and file formats.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+from ..errors import ModelError
+from ..ltl.syntax import FALSE, Formula, evaluate, is_propositional, props
+
+__all__ = ["Buchi", "Edge"]
+
+Edge = tuple[int, Formula, int]
+
+
+@dataclass(frozen=True)
+class Buchi:
+    """A Büchi automaton B = (S, S0, 2^AP, δ, F).
+
+    Parameters
+    ----------
+    names : one name per state; state ``i`` is ``names[i]``.
+    initial : the initial states S0.
+    accepting : the accepting states F.
+    edges : ``(src, guard, dst)`` triples; ``guard`` is a propositional formula over ``ap``.
+    ap : the atomic propositions of the alphabet (at least those the guards mention).
+    """
+
+    names: tuple[str, ...]
+    initial: frozenset[int]
+    accepting: frozenset[int]
+    edges: tuple[Edge, ...]
+    ap: frozenset[str] = frozenset()
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
+
+    def __post_init__(self):
+        n = len(self.names)
+        object.__setattr__(self, "names", tuple(self.names))
+        object.__setattr__(self, "initial", frozenset(self.initial))
+        object.__setattr__(self, "accepting", frozenset(self.accepting))
+        object.__setattr__(self, "edges", tuple(self.edges))
+        if len(set(self.names)) != n:
+            raise ModelError("automaton: two states share a name")
+        for s in (*self.initial, *self.accepting):
+            if not 0 <= s < n:
+                raise ModelError(f"automaton: state index {s} out of range 0..{n - 1}")
+        mentioned: set[str] = set()
+        for src, guard, dst in self.edges:
+            if not (0 <= src < n and 0 <= dst < n):
+                raise ModelError(f"automaton: edge {src}->{dst} names a state out of range 0..{n - 1}")
+            if not isinstance(guard, Formula) or not is_propositional(guard):
+                raise ModelError(f"automaton: the guard of edge {src}->{dst} is not propositional")
+            mentioned |= props(guard)
+        object.__setattr__(self, "ap", frozenset(self.ap) | mentioned)
+
+    @property
+    def num_states(self) -> int:
+        return len(self.names)
+
+    @property
+    def num_transitions(self) -> int:
+        """Edges between states, each carrying one guard (parallel edges counted apart)."""
+        return len(self.edges)
+
+    @cached_property
+    def out_edges(self) -> tuple[tuple[tuple[Formula, int], ...], ...]:
+        """``out_edges[s]`` = the ``(guard, dst)`` pairs leaving ``s``, in edge order."""
+        out: list[list[tuple[Formula, int]]] = [[] for _ in self.names]
+        for src, guard, dst in self.edges:
+            if guard != FALSE:
+                out[src].append((guard, dst))
+        return tuple(tuple(o) for o in out)
+
+    def successors(self, state: int, letter: frozenset[str]) -> frozenset[int]:
+        """Return the states reached from ``state`` reading ``letter`` (the set of true propositions)."""
+        key = (state, letter)
+        hit = self._cache.get(key)
+        if hit is None:
+            hit = frozenset(d for g, d in self.out_edges[state] if evaluate(g, letter))
+            self._cache[key] = hit
+        return hit
+
+    def accepts_lasso(self, prefix: list[frozenset[str]], cycle: list[frozenset[str]]) -> bool:
+        """Tell whether the automaton accepts the word ``prefix · cycle^ω``.
+
+        Used by tests and the online monitor; the planners never call it. States of the
+        product of B with the lasso's positions; accept iff a reachable cycle of that finite
+        graph, inside the loop part, passes an accepting state.
+        """
+        if not cycle:
+            raise ValueError("a lasso needs a non-empty cycle")
+        word = list(prefix) + list(cycle)
+        p, n = len(prefix), len(word)
+
+        def nxt(i: int) -> int:
+            return i + 1 if i + 1 < n else p
+
+        start = [(s, 0) for s in sorted(self.initial)]
+        seen = set(start)
+        stack = list(start)
+        while stack:
+            s, i = stack.pop()
+            for t in self.successors(s, word[i]):
+                v = (t, nxt(i))
+                if v not in seen:
+                    seen.add(v)
+                    stack.append(v)
+        loop_nodes = {v for v in seen if v[1] >= p}
+        succ = {
+            v: [(t, nxt(v[1])) for t in self.successors(v[0], word[v[1]])] for v in loop_nodes
+        }
+        # An accepting node lies on a cycle iff it reaches itself.
+        for v in loop_nodes:
+            if v[0] not in self.accepting:
+                continue
+            stack, reach = list(succ[v]), set()
+            while stack:
+                u = stack.pop()
+                if u == v:
+                    return True
+                if u in reach:
+                    continue
+                reach.add(u)
+                stack.extend(succ[u])
+        return False

@@ -1,0 +1,93 @@
+"""The exceptions symplan raises; only ``symplan.cli`` turns them into exit codes.
+
+    SymplanError                  anything symplan rejects or cannot do
+    ├── LTLSyntaxError            a formula that does not parse (also a ``SyntaxError``)
+    ├── FormatError               a file (JSON, TOML, HOA, never claim) that does not read
+    ├── ModelError                a well-formed input that is not a valid model
+    │   └── UnknownPropositionError   a formula names a proposition no state carries
+    ├── ResourceLimit             a limit hit (automaton states, BDD memory, time)
+    └── Infeasible                no run of the system satisfies the specification
+
+Every message is one line that names the problem and where it is.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "SymplanError",
+    "LTLSyntaxError",
+    "FormatError",
+    "ModelError",
+    "UnknownPropositionError",
+    "ResourceLimit",
+    "Infeasible",
+]
+
+
+class SymplanError(Exception):
+    """Base of every error symplan raises on purpose."""
+
+
+class LTLSyntaxError(SymplanError, SyntaxError):
+    """Reject a formula that does not parse.
+
+    ``column`` is 1-based; ``context`` is the formula with a caret line under the fault.
+    ``str(error)`` is one line; ``error.context`` is for humans who want the picture.
+    """
+
+    def __init__(self, message: str, text: str = "", column: int = 0):
+        self.message = message
+        self.text = text
+        self.column = column
+        SyntaxError.__init__(self, message)
+        # SyntaxError's own fields, so tracebacks and IDEs point at the right place.
+        self.offset = column or None
+        self.lineno = 1
+
+    @property
+    def context(self) -> str:
+        if not self.text:
+            return ""
+        return f"{self.text}\n{' ' * max(self.column - 1, 0)}^"
+
+    def __str__(self) -> str:
+        if self.column:
+            return f"{self.message} at column {self.column}"
+        return self.message
+
+
+class FormatError(SymplanError, ValueError):
+    """Reject a file whose content does not read: ``where`` names the file and line or item."""
+
+    def __init__(self, message: str, where: str = ""):
+        self.message = message
+        self.where = where
+        super().__init__(f"{where}: {message}" if where else message)
+
+
+class ModelError(SymplanError, ValueError):
+    """Reject a transition system, road network or automaton that is not a valid model."""
+
+
+class UnknownPropositionError(ModelError):
+    """A formula names propositions that label no state of the system."""
+
+    def __init__(self, unknown, known):
+        self.unknown = sorted(unknown)
+        self.known = sorted(known)
+        super().__init__(
+            f"unknown proposition{'s' if len(self.unknown) > 1 else ''} "
+            f"{', '.join(map(repr, self.unknown))}; the system's propositions are "
+            f"{', '.join(map(repr, self.known)) or '(none)'}"
+        )
+
+
+class ResourceLimit(SymplanError, RuntimeError):
+    """Stop cleanly when a limit (automaton size, BDD memory, time) is exceeded."""
+
+
+class Infeasible(SymplanError):
+    """No run of the system satisfies the specification."""
+
+    def __init__(self, message: str = "no run of the system satisfies the specification"):
+        super().__init__(message)

@@ -1,0 +1,308 @@
+"""The LTL abstract syntax: immutable formula values (paper, Def. 2.2, with the usual derived operators).
+
+A formula is a tree of frozen nodes. Nodes compare and hash structurally; the hash is cached
+because the translator keys dictionaries by formulas. Constructors build exactly what they are
+given (the parser's output round-trips through the printers); the smart constructors
+``conj``, ``disj`` and ``neg`` flatten, deduplicate and fold constants, and are what the
+rewrites and the translator use.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Iterator
+
+__all__ = [
+    "Formula", "Const", "Prop", "Not", "And", "Or", "Xor", "Implies", "Equiv",
+    "Next", "Finally", "Globally", "Until", "Release", "WeakUntil", "StrongRelease",
+    "TRUE", "FALSE", "conj", "disj", "neg", "props", "is_propositional", "evaluate",
+    "subformulas", "UNARY", "BINARY",
+]
+
+
+class Formula:
+    """Base of every formula node."""
+
+    __slots__ = ("_hash",)
+
+    def children(self) -> tuple["Formula", ...]:
+        """Return the direct subformulas, left to right."""
+        raise NotImplementedError
+
+    def __str__(self) -> str:
+        from .printer import to_spot  # the printer imports this module
+
+        return to_spot(self)
+
+    # Structural hash, computed once; equality checks the hash before walking the tree.
+    def _cached_hash(self) -> int:
+        try:
+            return self._hash
+        except AttributeError:
+            h = hash((type(self).__name__, *self._key()))
+            object.__setattr__(self, "_hash", h)
+            return h
+
+    def _eq(self, other: object) -> bool:
+        if self is other:
+            return True
+        if type(self) is not type(other):
+            return NotImplemented if not isinstance(other, Formula) else False
+        return hash(self) == hash(other) and self._key() == other._key()
+
+    def _key(self) -> tuple:
+        raise NotImplementedError
+
+    def __and__(self, other: "Formula") -> "Formula":
+        return conj(self, other)
+
+    def __or__(self, other: "Formula") -> "Formula":
+        return disj(self, other)
+
+    def __invert__(self) -> "Formula":
+        return neg(self)
+
+
+def _node(cls):
+    """Make ``cls`` a frozen dataclass node with the cached structural hash."""
+    cls = dataclass(frozen=True, slots=True, eq=False, repr=True)(cls)
+    cls.__hash__ = Formula._cached_hash
+    cls.__eq__ = Formula._eq
+    cls._key = lambda self: tuple(getattr(self, f) for f in cls.__dataclass_fields__)
+    return cls
+
+
+@_node
+class Const(Formula):
+    value: bool
+
+    def children(self):
+        return ()
+
+
+@_node
+class Prop(Formula):
+    name: str
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError("a proposition needs a non-empty name")
+
+    def children(self):
+        return ()
+
+
+@_node
+class Not(Formula):
+    arg: Formula
+
+    def children(self):
+        return (self.arg,)
+
+
+@_node
+class And(Formula):
+    args: tuple[Formula, ...]
+
+    def __post_init__(self):
+        if len(self.args) < 2:
+            raise ValueError("And needs at least two operands (use conj() to build from any number)")
+
+    def children(self):
+        return self.args
+
+
+@_node
+class Or(Formula):
+    args: tuple[Formula, ...]
+
+    def __post_init__(self):
+        if len(self.args) < 2:
+            raise ValueError("Or needs at least two operands (use disj() to build from any number)")
+
+    def children(self):
+        return self.args
+
+
+class _Binary(Formula):
+    __slots__ = ()
+
+    def children(self):
+        return (self.left, self.right)
+
+
+class _Unary(Formula):
+    __slots__ = ()
+
+    def children(self):
+        return (self.arg,)
+
+
+@_node
+class Xor(_Binary):
+    left: Formula
+    right: Formula
+
+
+@_node
+class Implies(_Binary):
+    left: Formula
+    right: Formula
+
+
+@_node
+class Equiv(_Binary):
+    left: Formula
+    right: Formula
+
+
+@_node
+class Next(_Unary):
+    arg: Formula
+
+
+@_node
+class Finally(_Unary):
+    arg: Formula
+
+
+@_node
+class Globally(_Unary):
+    arg: Formula
+
+
+@_node
+class Until(_Binary):
+    """``left U right``: right eventually holds, left holds at every position before."""
+
+    left: Formula
+    right: Formula
+
+
+@_node
+class Release(_Binary):
+    """``left R right``: right holds up to and including the first position where left holds."""
+
+    left: Formula
+    right: Formula
+
+
+@_node
+class WeakUntil(_Binary):
+    """``left W right`` = ``(left U right) | G left``."""
+
+    left: Formula
+    right: Formula
+
+
+@_node
+class StrongRelease(_Binary):
+    """``left M right`` = ``(left R right) & F left``."""
+
+    left: Formula
+    right: Formula
+
+
+TRUE = Const(True)
+FALSE = Const(False)
+UNARY = (Not, Next, Finally, Globally)
+BINARY = (Xor, Implies, Equiv, Until, Release, WeakUntil, StrongRelease)
+
+
+def _flatten(kind, args: Iterable[Formula]) -> Iterator[Formula]:
+    for a in args:
+        if isinstance(a, kind):
+            yield from a.args
+        else:
+            yield a
+
+
+def conj(*args: Formula) -> Formula:
+    """Return the conjunction of ``args``, flattened, deduplicated (order kept), constants folded."""
+    out: dict[Formula, None] = {}
+    for a in _flatten(And, args):
+        if a == FALSE:
+            return FALSE
+        if a != TRUE:
+            out[a] = None
+    for a in out:
+        if neg(a) in out:
+            return FALSE
+    if not out:
+        return TRUE
+    if len(out) == 1:
+        return next(iter(out))
+    return And(tuple(out))
+
+
+def disj(*args: Formula) -> Formula:
+    """Return the disjunction of ``args``, flattened, deduplicated (order kept), constants folded."""
+    out: dict[Formula, None] = {}
+    for a in _flatten(Or, args):
+        if a == TRUE:
+            return TRUE
+        if a != FALSE:
+            out[a] = None
+    for a in out:
+        if neg(a) in out:
+            return TRUE
+    if not out:
+        return FALSE
+    if len(out) == 1:
+        return next(iter(out))
+    return Or(tuple(out))
+
+
+def neg(f: Formula) -> Formula:
+    """Return the negation of ``f``, folding constants and double negation."""
+    if isinstance(f, Const):
+        return FALSE if f.value else TRUE
+    if isinstance(f, Not):
+        return f.arg
+    return Not(f)
+
+
+def subformulas(f: Formula) -> Iterator[Formula]:
+    """Yield every subformula of ``f`` (with repetitions), parents before children."""
+    stack = [f]
+    while stack:
+        g = stack.pop()
+        yield g
+        stack.extend(reversed(g.children()))
+
+
+def props(f: Formula) -> frozenset[str]:
+    """Return the names of the atomic propositions ``f`` mentions."""
+    return frozenset(g.name for g in subformulas(f) if isinstance(g, Prop))
+
+
+_BOOLEAN = (Const, Prop, Not, And, Or, Xor, Implies, Equiv)
+
+
+def is_propositional(f: Formula) -> bool:
+    """Tell whether ``f`` has no temporal operator."""
+    return all(isinstance(g, _BOOLEAN) for g in subformulas(f))
+
+
+def evaluate(f: Formula, true_props: frozenset[str] | set[str]) -> bool:
+    """Evaluate the propositional formula ``f`` on the letter ``true_props`` (a set of propositions).
+
+    Raises ``ValueError`` on a temporal operator: a letter says nothing about the future.
+    """
+    if isinstance(f, Const):
+        return f.value
+    if isinstance(f, Prop):
+        return f.name in true_props
+    if isinstance(f, Not):
+        return not evaluate(f.arg, true_props)
+    if isinstance(f, And):
+        return all(evaluate(a, true_props) for a in f.args)
+    if isinstance(f, Or):
+        return any(evaluate(a, true_props) for a in f.args)
+    if isinstance(f, Xor):
+        return evaluate(f.left, true_props) != evaluate(f.right, true_props)
+    if isinstance(f, Implies):
+        return (not evaluate(f.left, true_props)) or evaluate(f.right, true_props)
+    if isinstance(f, Equiv):
+        return evaluate(f.left, true_props) == evaluate(f.right, true_props)
+    raise ValueError(f"not a propositional formula: {type(f).__name__} is temporal")

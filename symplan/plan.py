@@ -1,0 +1,4 @@
+"""Front door (being written)."""
+
+def plan(*args, **kwargs):
+    raise NotImplementedError

@@ -1,0 +1,133 @@
+"""The weighted transition system T = (Q, q0, R, Π, L, w) (paper, Def. 2.1), as an immutable value.
+
+States are indices ``0..n-1`` with names; edges are kept sorted by (source, target), one per
+pair, with exact positive weights (``Fraction``). Engines read the compact numpy views
+(``arrays``) and the scaled integer weights (``integer_weights``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cached_property
+
+import numpy as np
+
+from ..errors import ModelError
+
+__all__ = ["WeightedTS"]
+
+
+@dataclass(frozen=True)
+class WeightedTS:
+    """A weighted, non-blocking transition system.
+
+    Parameters
+    ----------
+    names : one name per state.
+    initial : index of the initial state q0.
+    labels : ``labels[i]`` is L(q_i), the propositions true in state ``i``.
+    edges : ``(src, dst, weight)``; sorted by (src, dst), at most one edge per pair, weight > 0.
+    pos : optional ``(x, y)`` per state (``None`` where unknown), for pictures.
+
+    Build one with ``symplan.systems.builder`` or ``symplan.systems.json_io``; both validate.
+    The constructor checks the invariants the engines rely on, with messages naming the item.
+    """
+
+    names: tuple[str, ...]
+    initial: int
+    labels: tuple[frozenset[str], ...]
+    edges: tuple[tuple[int, int, Fraction], ...]
+    pos: tuple[tuple[float, float] | None, ...] | None = None
+    _index: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
+
+    def __post_init__(self):
+        n = len(self.names)
+        if n == 0:
+            raise ModelError("the system has no states")
+        if len(self.labels) != n:
+            raise ModelError("labels: one label set per state is required")
+        if self.pos is not None and len(self.pos) != n:
+            raise ModelError("pos: one position (or None) per state is required")
+        if not isinstance(self.initial, int) or not 0 <= self.initial < n:
+            raise ModelError(f"initial state index {self.initial!r} is out of range")
+        index = self._index
+        for i, name in enumerate(self.names):
+            if name in index:
+                raise ModelError(f"state {name!r}: duplicate state")
+            index[name] = i
+        prev = (-1, -1)
+        has_out = [False] * n
+        for src, dst, w in self.edges:
+            if not (0 <= src < n and 0 <= dst < n):
+                raise ModelError(f"edge {src}->{dst}: state index out of range")
+            if (src, dst) <= prev:
+                raise ModelError(
+                    f"edge {self.names[src]!r} -> {self.names[dst]!r}: edges must be sorted and unique"
+                )
+            if not isinstance(w, Fraction) or w <= 0:
+                raise ModelError(
+                    f"edge {self.names[src]!r} -> {self.names[dst]!r}: weight {w!r} is not a positive exact number"
+                )
+            prev = (src, dst)
+            has_out[src] = True
+        for i, ok in enumerate(has_out):
+            if not ok:
+                raise ModelError(f"state {self.names[i]!r} has no outgoing edge (the system must be non-blocking)")
+
+    # -- lookups ---------------------------------------------------------------------------
+    @property
+    def num_states(self) -> int:
+        return len(self.names)
+
+    @property
+    def num_edges(self) -> int:
+        return len(self.edges)
+
+    def index(self, name: str) -> int:
+        """Return the index of the state called ``name`` (``KeyError`` if there is none)."""
+        return self._index[name]
+
+    @cached_property
+    def propositions(self) -> frozenset[str]:
+        """Π as the system uses it: every proposition some state carries."""
+        return frozenset().union(*self.labels)
+
+    @cached_property
+    def successors(self) -> tuple[tuple[tuple[int, Fraction], ...], ...]:
+        """``successors[i]`` = ``(dst, weight)`` pairs of the edges leaving ``i``, by ``dst``."""
+        out: list[list[tuple[int, Fraction]]] = [[] for _ in self.names]
+        for src, dst, w in self.edges:
+            out[src].append((dst, w))
+        return tuple(tuple(o) for o in out)
+
+    def weight(self, src: int, dst: int) -> Fraction | None:
+        """Return w(src, dst), or ``None`` when there is no such edge."""
+        for d, w in self.successors[src]:
+            if d == dst:
+                return w
+        return None
+
+    # -- views for the engines -------------------------------------------------------------
+    @cached_property
+    def integer_weights(self) -> tuple[tuple[int, ...], Fraction]:
+        """Return ``(ints, scale)`` with ``weight_k == ints[k] * scale`` exactly, ``gcd(ints) == 1``.
+
+        Decimals and rationals are scaled by their common denominator, then divided by the gcd,
+        so the engines work on small exact integers.
+        """
+        if not self.edges:
+            return (), Fraction(1)
+        den = math.lcm(*(w.denominator for _, _, w in self.edges))
+        nums = [int(w * den) for _, _, w in self.edges]
+        g = math.gcd(*nums)
+        return tuple(v // g for v in nums), Fraction(g, den)
+
+    @cached_property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return ``(src, dst, w)`` as int64 arrays, ``w`` the scaled integer weights."""
+        src = np.fromiter((e[0] for e in self.edges), dtype=np.int64, count=len(self.edges))
+        dst = np.fromiter((e[1] for e in self.edges), dtype=np.int64, count=len(self.edges))
+        ints, _ = self.integer_weights
+        return src, dst, np.asarray(ints, dtype=np.int64)

@@ -1,0 +1,4 @@
+"""Verification (being written)."""
+
+def verify(*args, **kwargs):
+    raise NotImplementedError
