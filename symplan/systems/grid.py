@@ -1,0 +1,216 @@
+"""Scaled road grids: N×M intersections on two-way roads, the testbed's rules at any size.
+
+One frozen ``GridSpec`` fixes everything about a grid; the explicit ``WeightedTS`` here and the
+structured BDD encoding (``symplan.symbolic.grid_encoding``) are both read off the same spec, so
+they are the same system (a test decodes the BDD relation and compares it edge by edge).
+
+The model, decided once for both forms:
+
+- **States.** Intersection ``(x, y)``, ``0 <= x < n``, ``0 <= y < m``, has four states, one per
+  *arrival heading* ``h`` — the direction the car was driving when it reached the intersection:
+  ``E=0, N=1, W=2, S=3`` (counter-clockwise, so a left turn is ``h+1`` and a right turn ``h-1``
+  mod 4). State index ``((y * n) + x) * 4 + h``; name ``i{x}_{y}{H}`` (``i3_5N``: at (3, 5),
+  arrived heading north). All ``4·n·m`` states exist, also those whose arrival road would come
+  from outside the grid (they are unreachable from the initial state unless chosen as it).
+- **Moves.** From ``(x, y, h)`` the car leaves in direction ``d`` ∈ {straight ``h``, left ``h+1``,
+  right ``h-1``} — never a U-turn ``h+2`` — along the road to the neighbour ``(x, y) + d``, if that
+  neighbour is in the grid, arriving in state ``(x + dx, y + dy, d)``. With ``n, m >= 2`` every
+  intersection has two perpendicular neighbours, and a U-turn forbids only one direction, so
+  every state has a successor: no dead-end exception is needed, and sizes below 2 are rejected.
+- **Lengths.** Every horizontal road in row ``y`` has length ``row_lengths[y]``, every vertical
+  road in column ``x`` has ``col_lengths[x]``; integers drawn uniformly from ``lengths`` (inclusive)
+  by a generator seeded with ``seed`` (prefix-stable: a larger grid keeps a smaller grid's rows).
+- **Lots.** A lot sits at the end of a lane, on its right-hand side, just before the
+  intersection; driving that lane ends in the arrival state, which carries the lot's proposition
+  ``gather`` or ``upload``. Lots repeat with period ``period`` (a power of two) in x and y: a
+  seeded ``pattern`` of ``(x mod period, y mod period, h)`` slots, ``round(density · 4 · period²)``
+  of them (at least two), half upload and the rest gather. ``density`` is therefore the fraction
+  of arrival states that are lots (exactly, on grids whose sides are multiples of the period).
+  (The testbed's lot + branch-point pair is not used here: it would add state kinds without
+  changing what the benchmark measures, and it keeps the system at exactly 4·n·m states.)
+- **Forbidden road** (mission F). All four states of intersection ``forbidden[0]`` carry ``fa``
+  and all four of its east neighbour ``forbidden[1]`` carry ``fb``; ``G !(fa & X fb)`` forbids
+  driving that road eastwards, as the paper's case F forbids the road from i4 to i2.
+- **Initial state**: ``(0, 0)`` arrived heading west (coming from ``(1, 0)``).
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from functools import cached_property
+from fractions import Fraction
+from typing import Iterator
+
+from ..errors import ModelError
+from .ts import WeightedTS
+
+__all__ = [
+    "GridSpec", "grid_spec", "grid_system", "explicit_system",
+    "HEADINGS", "DIRECTIONS", "GATHER", "UPLOAD", "FORBIDDEN_FROM", "FORBIDDEN_TO",
+]
+
+HEADINGS = "ENWS"
+#: ``DIRECTIONS[h]`` is the unit step ``(dx, dy)`` of heading ``h``.
+DIRECTIONS = ((1, 0), (0, 1), (-1, 0), (0, -1))
+GATHER, UPLOAD = "gather", "upload"
+FORBIDDEN_FROM, FORBIDDEN_TO = "fa", "fb"
+
+_MAX_SIDE = 1 << 20  # beyond this the benchmark's BDDs, not the spec, would be the limit
+
+
+@dataclass(frozen=True)
+class GridSpec:
+    """Everything that defines one road grid; build it with ``grid_spec`` (which validates)."""
+
+    n: int
+    m: int
+    seed: int
+    density: Fraction
+    lengths: tuple[int, int]
+    period: int
+    row_lengths: tuple[int, ...]
+    col_lengths: tuple[int, ...]
+    #: ``(px, py, h, prop)``: arrival state ``(x, y, h)`` with ``x % period == px`` and
+    #: ``y % period == py`` carries ``prop`` (``gather`` or ``upload``); sorted.
+    pattern: tuple[tuple[int, int, int, str], ...]
+    forbidden: tuple[tuple[int, int], tuple[int, int]]
+
+    @property
+    def num_states(self) -> int:
+        return 4 * self.n * self.m
+
+    @property
+    def initial(self) -> tuple[int, int, int]:
+        """``(x, y, h)`` of the initial state."""
+        return (0, 0, 2)
+
+    def index(self, x: int, y: int, h: int) -> int:
+        """Return the state index of ``(x, y, h)``."""
+        return (y * self.n + x) * 4 + h
+
+    def coords(self, i: int) -> tuple[int, int, int]:
+        """Return ``(x, y, h)`` of state index ``i``."""
+        cell, h = divmod(i, 4)
+        y, x = divmod(cell, self.n)
+        return x, y, h
+
+    def name(self, x: int, y: int, h: int) -> str:
+        return f"i{x}_{y}{HEADINGS[h]}"
+
+    def road_length(self, x: int, y: int, d: int) -> int:
+        """Length of the road leaving ``(x, y)`` in direction ``d`` (horizontal: its row's; vertical: its column's)."""
+        return self.row_lengths[y] if d in (0, 2) else self.col_lengths[x]
+
+    @cached_property
+    def _lots(self) -> dict[tuple[int, int, int], str]:
+        return {(px, py, h): p for px, py, h, p in self.pattern}
+
+    def labels_of(self, x: int, y: int, h: int) -> frozenset[str]:
+        """Return L(x, y, h): the lot at the end of the arriving lane, and fa/fb."""
+        lot = self._lots.get((x % self.period, y % self.period, h))
+        props = {lot} if lot else set()
+        if (x, y) == self.forbidden[0]:
+            props.add(FORBIDDEN_FROM)
+        if (x, y) == self.forbidden[1]:
+            props.add(FORBIDDEN_TO)
+        return frozenset(props)
+
+    def moves(self, x: int, y: int, h: int) -> Iterator[tuple[int, int, int, int]]:
+        """Yield ``(x', y', d, length)`` for each road the car may take from state ``(x, y, h)``."""
+        for d in (h, (h + 1) % 4, (h - 1) % 4):  # straight, left, right; never back
+            dx, dy = DIRECTIONS[d]
+            nx, ny = x + dx, y + dy
+            if 0 <= nx < self.n and 0 <= ny < self.m:
+                yield nx, ny, d, self.road_length(x, y, d)
+
+
+def _check_side(value, what: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ModelError(f"grid {what} {value!r} is not an integer")
+    if not 2 <= value <= _MAX_SIDE:
+        raise ModelError(f"grid {what} {value} is impossible: it must be between 2 and {_MAX_SIDE}")
+    return value
+
+
+def grid_spec(n: int, m: int | None = None, *, seed: int = 0, density: float | Fraction | str = 0.25,
+              lengths: tuple[int, int] = (1, 4), period: int | None = None) -> GridSpec:
+    """Return the validated spec of the ``n × m`` grid (``m`` defaults to ``n``).
+
+    ``density`` is the fraction of arrival states that are lots, in (0, 1]; ``lengths`` the
+    inclusive range road lengths are drawn from; ``period`` the lot pattern's period (a power of
+    two; by default the smallest one >= 4 that holds at least two lots at this density).
+    """
+    n = _check_side(n, "width")
+    m = _check_side(n if m is None else m, "height")
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ModelError(f"grid seed {seed!r} is not an integer")
+    try:
+        dens = Fraction(str(density)) if isinstance(density, float) else Fraction(density)
+    except (ValueError, TypeError, ZeroDivisionError):
+        raise ModelError(f"grid density {density!r} is not a number") from None
+    if not 0 < dens <= 1:
+        raise ModelError(f"grid density {density} is outside (0, 1]")
+    lo, hi = _check_lengths(lengths)
+    if period is None:
+        period = 4
+        while round(dens * 4 * period * period) < 2:
+            period *= 2
+    elif isinstance(period, bool) or not isinstance(period, int) or period < 1 or period & (period - 1):
+        raise ModelError(f"grid lot period {period!r} is not a power of two")
+    slots = [(px, py, h) for py in range(period) for px in range(period) for h in range(4)]
+    count = min(len(slots), max(2, round(dens * len(slots))))
+    chosen = random.Random(f"grid-lots/{seed}/{period}").sample(slots, count)
+    uploads = count // 2
+    pattern = tuple(sorted((*s, UPLOAD if k < uploads else GATHER) for k, s in enumerate(chosen)))
+    rows = random.Random(f"grid-rows/{seed}")
+    cols = random.Random(f"grid-cols/{seed}")
+    a = (n // 2 - 1, m // 2)
+    return GridSpec(
+        n=n, m=m, seed=seed, density=dens, lengths=(lo, hi), period=period,
+        row_lengths=tuple(rows.randint(lo, hi) for _ in range(m)),
+        col_lengths=tuple(cols.randint(lo, hi) for _ in range(n)),
+        pattern=pattern, forbidden=(a, (a[0] + 1, a[1])),
+    )
+
+
+def _check_lengths(lengths) -> tuple[int, int]:
+    try:
+        lo, hi = lengths
+    except (TypeError, ValueError):
+        raise ModelError(f"grid lengths {lengths!r} must be a pair (lowest, highest)") from None
+    for v in (lo, hi):
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise ModelError(f"grid road length {v!r} is not a positive integer")
+    if lo > hi:
+        raise ModelError(f"grid lengths {lengths!r}: the lowest exceeds the highest")
+    return lo, hi
+
+
+def explicit_system(spec: GridSpec) -> WeightedTS:
+    """Return the grid of ``spec`` as an explicit ``WeightedTS`` (all 4·n·m states)."""
+    weights = {k: Fraction(k) for k in range(spec.lengths[0], spec.lengths[1] + 1)}
+    label_cache: dict[frozenset, frozenset] = {}
+    names, labels, edges, pos = [], [], [], []
+    for y in range(spec.m):
+        for x in range(spec.n):
+            for h in range(4):
+                src = spec.index(x, y, h)
+                names.append(spec.name(x, y, h))
+                lab = spec.labels_of(x, y, h)
+                labels.append(label_cache.setdefault(lab, lab))
+                dx, dy = DIRECTIONS[h]
+                # Drawn on the right-hand lane, a little before the intersection.
+                pos.append((x - 0.25 * dx + 0.08 * dy, y - 0.25 * dy - 0.08 * dx))
+                out = sorted((spec.index(nx, ny, d), weights[w]) for nx, ny, d, w in spec.moves(x, y, h))
+                edges.extend((src, dst, w) for dst, w in out)
+    return WeightedTS(
+        names=tuple(names), initial=spec.index(*spec.initial), labels=tuple(labels),
+        edges=tuple(edges), pos=tuple(pos),
+    )
+
+
+def grid_system(n: int, m: int | None = None, *, seed: int = 0, density: float | Fraction | str = 0.25,
+                lengths: tuple[int, int] = (1, 4)) -> WeightedTS:
+    """Return the ``n × m`` road grid as an explicit ``WeightedTS`` (see the module docstring)."""
+    return explicit_system(grid_spec(n, m, seed=seed, density=density, lengths=lengths))
