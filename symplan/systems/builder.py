@@ -1,0 +1,148 @@
+"""Build a ``WeightedTS`` state by state and edge by edge; the one place systems are validated.
+
+Every way into a system — the JSON reader, networkx graphs, road networks, Python scripts —
+goes through ``SystemBuilder.build``, which orders the edges, merges parallel edges (keeping
+the cheapest, with a ``DuplicateEdgeWarning``) and rejects what is not a valid model with a
+message naming the offending state or edge.
+"""
+
+from __future__ import annotations
+
+import warnings
+from fractions import Fraction
+from typing import Any, Iterable
+
+from ..errors import ModelError
+from ..numbers import decimal_text, to_fraction
+from .ts import WeightedTS
+
+__all__ = ["SystemBuilder", "DuplicateEdgeWarning"]
+
+
+class DuplicateEdgeWarning(UserWarning):
+    """Two or more edges join the same pair of states; the smallest weight was kept."""
+
+
+def _number_text(value: Fraction) -> str:
+    return decimal_text(value) or f"{value.numerator}/{value.denominator}"
+
+
+def edge_name(src: str, dst: str) -> str:
+    """Return how messages name the edge ``src -> dst``."""
+    return f"edge {src!r} -> {dst!r}"
+
+
+class SystemBuilder:
+    """Collect states and edges, then ``build()`` a validated ``WeightedTS``.
+
+    States get indices in the order they are added. Edges may name states added later;
+    they are checked when the system is built.
+
+    >>> b = SystemBuilder()
+    >>> b.add_state("q0"); b.add_state("q1", props=["upload"])
+    >>> b.add_edge("q0", "q1", "2.54"); b.add_edge("q1", "q0", 1)
+    >>> b.set_initial("q0")
+    >>> b.build().edges[0][2]
+    Fraction(127, 50)
+    """
+
+    def __init__(self) -> None:
+        self._names: list[str] = []
+        self._index: dict[str, int] = {}
+        self._labels: list[frozenset[str]] = []
+        self._pos: list[tuple[float, float] | None] = []
+        self._edges: list[tuple[str, str, Fraction]] = []
+        self._initial: str | None = None
+
+    # -- collecting ------------------------------------------------------------------------
+    def add_state(self, name: str, props: Iterable[str] = (), pos: Any = None) -> None:
+        """Add the state ``name`` labelled with ``props``, optionally at ``pos = (x, y)``."""
+        if not isinstance(name, str) or not name:
+            raise ModelError(f"state {name!r}: a state name must be a non-empty string")
+        if name in self._index:
+            raise ModelError(f"state {name!r}: duplicate state")
+        if isinstance(props, str):
+            raise ModelError(
+                f"state {name!r}: props must be a collection of proposition names, not the string {props!r}"
+            )
+        labels = []
+        for p in props:
+            if not isinstance(p, str) or not p:
+                raise ModelError(f"state {name!r}: proposition {p!r} is not a non-empty string")
+            labels.append(p)
+        self._index[name] = len(self._names)
+        self._names.append(name)
+        self._labels.append(frozenset(labels))
+        self._pos.append(None if pos is None else _position(name, pos))
+
+    def add_edge(self, src: str, dst: str, weight: Any) -> None:
+        """Add the edge ``src -> dst``; ``weight`` is an int, Fraction, Decimal, float or text "2.54", "1/3".
+
+        A float is read as the decimal it prints as (``0.1`` is 1/10).
+        """
+        try:
+            w = to_fraction(weight)
+        except (ValueError, TypeError):
+            raise ModelError(f"{edge_name(src, dst)}: weight {weight!r} is not a number") from None
+        if w <= 0:
+            raise ModelError(f"{edge_name(src, dst)}: weight {_number_text(w)} is not positive")
+        self._edges.append((src, dst, w))
+
+    def set_initial(self, name: str) -> None:
+        """Make ``name`` the initial state q0."""
+        self._initial = name
+
+    # -- building --------------------------------------------------------------------------
+    def build(self) -> WeightedTS:
+        """Return the validated system: edges sorted, parallel edges merged to the cheapest."""
+        if not self._names:
+            raise ModelError("the system has no states")
+        if self._initial is None:
+            raise ModelError("no initial state is given")
+        if self._initial not in self._index:
+            raise ModelError(f"initial state {self._initial!r} is not a state of the system")
+        cheapest: dict[tuple[int, int], Fraction] = {}
+        given: dict[tuple[int, int], list[Fraction]] = {}
+        for src, dst, w in self._edges:
+            for end, role in ((src, "source"), (dst, "target")):
+                if end not in self._index:
+                    raise ModelError(f"{edge_name(src, dst)}: unknown {role} state {end!r}")
+            key = (self._index[src], self._index[dst])
+            given.setdefault(key, []).append(w)
+            if key not in cheapest or w < cheapest[key]:
+                cheapest[key] = w
+        for (i, j), weights in given.items():
+            if len(weights) > 1:
+                warnings.warn(
+                    DuplicateEdgeWarning(
+                        f"{edge_name(self._names[i], self._names[j])} is given {len(weights)} times "
+                        f"(weights {', '.join(map(_number_text, weights))}); "
+                        f"keeping the smallest, {_number_text(cheapest[i, j])}"
+                    ),
+                    stacklevel=2,
+                )
+        has_out = {i for i, _ in cheapest}
+        for i, name in enumerate(self._names):
+            if i not in has_out:
+                raise ModelError(
+                    f"state {name!r} has no outgoing edge (the system must be non-blocking)"
+                )
+        edges = tuple((i, j, cheapest[i, j]) for i, j in sorted(cheapest))
+        pos = tuple(self._pos) if any(p is not None for p in self._pos) else None
+        return WeightedTS(
+            names=tuple(self._names),
+            initial=self._index[self._initial],
+            labels=tuple(self._labels),
+            edges=edges,
+            pos=pos,
+        )
+
+
+def _position(name: str, pos: Any) -> tuple[float, float]:
+    """Return ``pos`` as ``(x, y)`` floats (positions are for pictures; exactness is not needed)."""
+    try:
+        x, y = pos
+        xy = (float(to_fraction(x)), float(to_fraction(y)))
+    except (TypeError, ValueError):
+        raise ModelError(f"state {name!r}: pos {pos!r} is not two numbers [x, y]") from None
+    return xy
