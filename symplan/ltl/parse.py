@@ -1,0 +1,216 @@
+"""Read LTL formulas in Spot's syntax (SPIN's spellings accepted) into ``syntax.py`` values.
+
+The grammar is ``grammar.lark`` (one rule per precedence level, Spot's table). Lark's own
+exceptions never leave this module: every failure is an ``LTLSyntaxError`` whose message says
+what was expected ("missing right operand for 'U'", "unbalanced parenthesis", ...) and whose
+1-based column points at the fault.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from pathlib import Path
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+from ..errors import LTLSyntaxError
+from .syntax import (
+    FALSE, TRUE, And, Equiv, Finally, Formula, Globally, Implies, Next, Not, Or, Prop, Release,
+    StrongRelease, Until, WeakUntil, Xor, is_propositional,
+)
+
+__all__ = ["parse", "parse_propositional", "NAME_PATTERN", "KEYWORDS"]
+
+#: An unquoted proposition name (the grammar's NAME terminal); other names need double quotes.
+NAME_PATTERN = re.compile(r"[a-z_][a-zA-Z0-9_.]*")
+#: Words that match NAME_PATTERN but are read as operators or constants (true/false in any case).
+KEYWORDS = frozenset({"xor", "true", "false"})
+
+_BINARY = {
+    "_IMPLIES", "_EQUIV", "_OR", "_XOR_SIGN", "_XOR_WORD", "_AND",
+    "_UNTIL", "_RELEASE", "_WEAK_UNTIL", "_STRONG_RELEASE",
+}
+_UNARY = {"_NOT", "_NEXT", "_FINALLY", "_GLOBALLY"}
+_OPERAND = {"NAME", "QUOTED", "TRUE", "FALSE", "CAPITALIZED"}
+_TEMPORAL = {"_NEXT", "_FINALLY", "_GLOBALLY", "_UNTIL", "_RELEASE", "_WEAK_UNTIL", "_STRONG_RELEASE"}
+# Characters that may make up an operator; an unknown operator is reported as the whole run.
+_OPERATOR_CHARS = set("!&|^<>=-~/\\[]%*+:;,.@#$?'`{}")
+
+
+def _flat(kind, args):
+    out = []
+    for a in args:
+        out.extend(a.args if isinstance(a, kind) else (a,))
+    return kind(tuple(out))
+
+
+def _unquote(token: str) -> str:
+    return re.sub(r"\\(.)", r"\1", token[1:-1], flags=re.DOTALL)
+
+
+@v_args(inline=True)
+class _Build(Transformer):
+    """Turn each grammar rule into its syntax node (run inside the LALR parser)."""
+
+    def prop(self, tok):
+        return Prop(str(tok))
+
+    def quoted(self, tok):
+        return Prop(_unquote(str(tok)))
+
+    def true(self, _tok):
+        return TRUE
+
+    def false(self, _tok):
+        return FALSE
+
+    def not_(self, a):
+        return Not(a)
+
+    def next_(self, a):
+        return Next(a)
+
+    def finally_(self, a):
+        return Finally(a)
+
+    def globally(self, a):
+        return Globally(a)
+
+    def until(self, a, b):
+        return Until(a, b)
+
+    def release(self, a, b):
+        return Release(a, b)
+
+    def weak_until(self, a, b):
+        return WeakUntil(a, b)
+
+    def strong_release(self, a, b):
+        return StrongRelease(a, b)
+
+    def conjunction(self, *args):
+        return _flat(And, args)
+
+    def disjunction(self, *args):
+        return _flat(Or, args)
+
+    def exclusive(self, *args):
+        # xor is left-associative, as in Spot: a xor b xor c = (a xor b) xor c.
+        out = args[0]
+        for a in args[1:]:
+            out = Xor(out, a)
+        return out
+
+    def implies(self, a, b):
+        return Implies(a, b)
+
+    def equiv(self, a, b):
+        return Equiv(a, b)
+
+
+@functools.lru_cache(maxsize=1)
+def _parser() -> Lark:
+    grammar = (Path(__file__).with_name("grammar.lark")).read_text(encoding="utf-8")
+    return Lark(grammar, start="formula", parser="lalr", lexer="basic", transformer=_Build())
+
+
+def parse(text: str) -> Formula:
+    """Parse the LTL formula ``text`` (Spot syntax, SPIN spellings accepted).
+
+    Raises ``LTLSyntaxError`` with the 1-based column of the fault.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"parse() needs a str, not {type(text).__name__}")
+    tokens = _tokens(text)
+    _check_tokens(text, tokens)
+    try:
+        return _parser().parse(text)
+    except UnexpectedToken as e:
+        raise _explain(text, tokens, e.token) from None
+    except UnexpectedInput as e:  # not expected after _tokens(), but never leak lark's errors
+        raise LTLSyntaxError("cannot parse the formula", text, getattr(e, "column", 0) or 0) from None
+    except LarkError as e:
+        raise LTLSyntaxError(f"cannot parse the formula ({type(e).__name__})", text, 0) from None
+
+
+def parse_propositional(text: str, what: str = "--pi") -> Formula:
+    """Parse ``text`` as a propositional formula; ``what`` names it in the error message."""
+    f = parse(text)
+    if not is_propositional(f):
+        tok = next(t for t in _tokens(text) if t.type in _TEMPORAL)
+        raise LTLSyntaxError(
+            f"{what} must be propositional, but it uses the temporal operator '{tok}'",
+            text, tok.start_pos + 1,
+        )
+    return f
+
+
+def _tokens(text: str) -> list[Token]:
+    """Lex ``text`` completely, turning an unknown character into an ``LTLSyntaxError``."""
+    try:
+        return list(_parser().lex(text))
+    except UnexpectedCharacters as e:
+        pos = e.pos_in_stream
+        char = text[pos]
+        if char == '"':
+            raise LTLSyntaxError("unclosed quotation mark", text, pos + 1) from None
+        if char in _OPERATOR_CHARS:
+            end = pos
+            while end < len(text) and text[end] in _OPERATOR_CHARS:
+                end += 1
+            raise LTLSyntaxError(f"unknown operator '{text[pos:end]}'", text, pos + 1) from None
+        raise LTLSyntaxError(
+            f"unexpected character {char!r} (an unquoted proposition starts with a lowercase "
+            "letter or _; put other names in double quotes)", text, pos + 1,
+        ) from None
+
+
+def _check_tokens(text: str, tokens: list[Token]) -> None:
+    """Reject what a token scan can name precisely: emptiness, bad names, unbalanced parentheses."""
+    if not tokens:
+        raise LTLSyntaxError("empty formula", text, 1)
+    open_at: list[Token] = []
+    for t in tokens:
+        if t.type == "CAPITALIZED":
+            raise LTLSyntaxError(
+                f"proposition {t} starts with an uppercase letter; write it in double quotes: \"{t}\"",
+                text, t.start_pos + 1,
+            )
+        if t.type == "QUOTED" and len(t) == 2:
+            raise LTLSyntaxError("empty proposition name \"\"", text, t.start_pos + 1)
+        if t.type == "_LPAR":
+            open_at.append(t)
+        elif t.type == "_RPAR":
+            if not open_at:
+                raise LTLSyntaxError(
+                    "unbalanced parenthesis: ')' without a matching '('", text, t.start_pos + 1)
+            open_at.pop()
+    if open_at:
+        raise LTLSyntaxError(
+            "unbalanced parenthesis: '(' is never closed", text, open_at[-1].start_pos + 1)
+
+
+def _explain(text: str, tokens: list[Token], bad: Token) -> LTLSyntaxError:
+    """Say in words why the parser could not accept token ``bad``."""
+    at_end = bad.type == "$END"
+    index = len(tokens) if at_end else next(
+        (i for i, t in enumerate(tokens) if t.start_pos == bad.start_pos), len(tokens))
+    prev = tokens[index - 1] if index > 0 else None
+    column = len(text.rstrip()) + 1 if at_end else bad.start_pos + 1
+
+    def err(message: str, tok: Token | None = None) -> LTLSyntaxError:
+        return LTLSyntaxError(message, text, tok.start_pos + 1 if tok is not None else column)
+
+    if prev is not None and prev.type in _BINARY:
+        return err(f"missing right operand for '{prev}'", prev)
+    if prev is not None and prev.type in _UNARY:
+        return err(f"missing operand for '{prev}'", prev)
+    if not at_end and bad.type in _BINARY:
+        return err(f"missing left operand for '{bad}'")
+    if not at_end and bad.type == "_RPAR" and prev is not None and prev.type == "_LPAR":
+        return err("empty parentheses '()'", prev)
+    if not at_end and (bad.type in _OPERAND or bad.type in _UNARY or bad.type == "_LPAR"):
+        return err(f"missing operator before '{bad}'")
+    return err(f"unexpected {'end of formula' if at_end else repr(str(bad))}")
