@@ -6,7 +6,8 @@
     ├── ModelError                a well-formed input that is not a valid model
     │   └── UnknownPropositionError   a formula names a proposition no state carries
     ├── ResourceLimit             a limit hit (automaton states, BDD memory, time)
-    └── Infeasible                no run of the system satisfies the specification
+    ├── Infeasible                no run of the system satisfies the specification
+    └── VerificationError         a planner's answer failed ``symplan.verify`` (a planner bug)
 
 Every message is one line that names the problem and where it is.
 """
@@ -21,6 +22,7 @@ __all__ = [
     "UnknownPropositionError",
     "ResourceLimit",
     "Infeasible",
+    "VerificationError",
 ]
 
 
@@ -91,3 +93,7 @@ class Infeasible(SymplanError):
 
     def __init__(self, message: str = "no run of the system satisfies the specification"):
         super().__init__(message)
+
+
+class VerificationError(SymplanError, RuntimeError):
+    """A plan failed the independent check of ``symplan.verify``: a planner bug, never printed as a plan."""
