@@ -1,0 +1,113 @@
+"""Road grids: the explicit form against the model's rules, a hand-checked 2×2 grid, bad input."""
+
+from __future__ import annotations
+
+from collections import deque
+from fractions import Fraction
+
+import pytest
+
+from symplan.errors import ModelError
+from symplan.systems.grid import (
+    DIRECTIONS, FORBIDDEN_FROM, FORBIDDEN_TO, GATHER, UPLOAD, explicit_system, grid_spec, grid_system,
+)
+
+E, N, W, S = range(4)
+
+
+def reachable(ts) -> set[int]:
+    seen, todo = {ts.initial}, deque([ts.initial])
+    while todo:
+        for dst, _ in ts.successors[todo.popleft()]:
+            if dst not in seen:
+                seen.add(dst)
+                todo.append(dst)
+    return seen
+
+
+def test_two_by_two_grid_has_exactly_the_hand_drawn_edges():
+    spec = grid_spec(2, seed=3)
+    ts = explicit_system(spec)
+    # (x, y, h) -> targets, worked out by hand: straight, left or right, never back, never off the grid.
+    hand = {
+        (0, 0, E): {(1, 0, E), (0, 1, N)}, (0, 0, N): {(0, 1, N), (1, 0, E)},
+        (0, 0, W): {(0, 1, N)}, (0, 0, S): {(1, 0, E)},
+        (1, 0, E): {(1, 1, N)}, (1, 0, N): {(1, 1, N), (0, 0, W)},
+        (1, 0, W): {(0, 0, W), (1, 1, N)}, (1, 0, S): {(0, 0, W)},
+        (0, 1, E): {(1, 1, E), (0, 0, S)}, (0, 1, N): {(1, 1, E)},
+        (0, 1, W): {(0, 0, S)}, (0, 1, S): {(0, 0, S), (1, 1, E)},
+        (1, 1, E): {(1, 0, S)}, (1, 1, N): {(0, 1, W)},
+        (1, 1, W): {(0, 1, W), (1, 0, S)}, (1, 1, S): {(1, 0, S), (0, 1, W)},
+    }
+    got = {}
+    for src, dst, w in ts.edges:
+        (x, y, h), (x2, y2, d) = spec.coords(src), spec.coords(dst)
+        got.setdefault((x, y, h), set()).add((x2, y2, d))
+        # Horizontal roads take their row's length, vertical ones their column's.
+        assert w == (spec.row_lengths[y] if d in (E, W) else spec.col_lengths[x])
+    assert got == hand
+    assert ts.num_states == 16 and ts.initial == spec.index(0, 0, W)
+    assert ts.names[spec.index(1, 0, N)] == "i1_0N"
+
+
+@pytest.mark.parametrize("n,m,seed", [(3, 2, 0), (5, 4, 1), (8, 8, 7)])
+def test_every_edge_follows_a_road_without_u_turn(n, m, seed):
+    spec = grid_spec(n, m, seed=seed)
+    ts = explicit_system(spec)
+    assert ts.num_states == 4 * n * m
+    for src, dst, w in ts.edges:
+        (x, y, h), (x2, y2, d) = spec.coords(src), spec.coords(dst)
+        assert (x2 - x, y2 - y) == DIRECTIONS[d], "arrive heading the way the road goes"
+        assert d != (h + 2) % 4, f"U-turn {ts.names[src]} -> {ts.names[dst]}"
+        assert spec.lengths[0] <= w <= spec.lengths[1] and w.denominator == 1
+    # Only the arrivals from outside the grid (2 per boundary intersection side) are unreachable.
+    assert len(reachable(ts)) == 4 * n * m - 2 * (n + m)
+
+
+def test_lots_repeat_with_the_period_at_the_stated_density():
+    spec = grid_spec(16, seed=5, density="0.25")
+    ts = explicit_system(spec)
+    lots = [i for i, lab in enumerate(ts.labels) if lab & {GATHER, UPLOAD}]
+    assert Fraction(len(lots), ts.num_states) == Fraction(1, 4)
+    uploads = sum(UPLOAD in ts.labels[i] for i in lots)
+    assert uploads == len(lots) // 2
+    for i in lots:
+        x, y, h = spec.coords(i)
+        twin = spec.index((x + spec.period) % spec.n, y, h)
+        assert ts.labels[twin] & {GATHER, UPLOAD} == ts.labels[i] & {GATHER, UPLOAD}
+
+
+def test_forbidden_road_marks_two_neighbouring_intersections():
+    spec = grid_spec(6, 4)
+    ts = explicit_system(spec)
+    fa = {spec.coords(i)[:2] for i, lab in enumerate(ts.labels) if FORBIDDEN_FROM in lab}
+    fb = {spec.coords(i)[:2] for i, lab in enumerate(ts.labels) if FORBIDDEN_TO in lab}
+    assert fa == {(2, 2)} and fb == {(3, 2)}
+    assert sum(FORBIDDEN_FROM in lab for lab in ts.labels) == 4
+
+
+def test_the_seed_decides_lengths_and_lots_and_nothing_else_does():
+    assert grid_system(6, seed=4) == grid_system(6, seed=4)
+    assert grid_spec(6, seed=4).pattern != grid_spec(6, seed=5).pattern
+    # A larger grid keeps the smaller one's row and column lengths (prefix-stable draws).
+    small, big = grid_spec(6, seed=2), grid_spec(12, seed=2)
+    assert big.row_lengths[:6] == small.row_lengths and big.col_lengths[:6] == small.col_lengths
+
+
+def test_low_density_enlarges_the_period_so_both_kinds_of_lot_exist():
+    spec = grid_spec(16, density=0.01)
+    assert spec.period == 8
+    assert {p for *_, p in spec.pattern} == {GATHER, UPLOAD}
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    (dict(n=1), "impossible"), (dict(n=0), "impossible"), (dict(n=-3), "impossible"),
+    (dict(n=4, m=1), "impossible"), (dict(n=2.5), "not an integer"), (dict(n="8"), "not an integer"),
+    (dict(n=True), "not an integer"),
+    (dict(n=4, density=0), "outside"), (dict(n=4, density=1.5), "outside"), (dict(n=4, density="x"), "not a number"),
+    (dict(n=4, lengths=(0, 3)), "positive"), (dict(n=4, lengths=(3, 1)), "exceeds"),
+    (dict(n=4, period=3), "power of two"),
+])
+def test_bad_grids_are_rejected_with_the_reason(kwargs, message):
+    with pytest.raises(ModelError, match=message):
+        grid_spec(**kwargs)
