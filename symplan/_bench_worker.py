@@ -1,0 +1,112 @@
+"""One benchmark run in its own process: build a grid, translate its mission, plan, report.
+
+Run by ``symplan.bench`` as ``python -m symplan._bench_worker REQUEST_JSON``; it writes one JSON
+object to stdout (the measured part of a benchmark row) and exits 0, also when the run fails in
+an expected way (``status`` then says how). The parent owns the time limit and measures the
+process from outside; this side measures the phases from inside.
+"""
+
+from __future__ import annotations
+
+import json
+import resource
+import sys
+import time
+from typing import Any
+
+from . import numbers
+from .errors import Infeasible, ResourceLimit
+
+#: Keys of an engine's ``Lasso.stats`` copied into the row, with the row field each feeds.
+_STAT_KEYS = {
+    "backend": "backend", "bdd_nodes": "bdd_nodes", "peak_nodes": "bdd_nodes",
+    "peak_bdd_nodes": "bdd_nodes", "tau_probes": "tau_probes", "probes": "tau_probes",
+    "reordering": "reordering",
+}
+
+
+def _set_memory_limit(megabytes: int | None) -> None:
+    if megabytes:
+        limit = int(megabytes) * 1024 * 1024
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+
+def _build(request: dict[str, Any]):
+    from .systems.grid import explicit_system, grid_spec
+
+    spec = grid_spec(request["grid"], request.get("m"), seed=request.get("seed", 0),
+                     density=request.get("density", "0.25"))
+    if request["engine"] == "explicit":
+        return spec, explicit_system(spec)
+    from .symbolic.grid_encoding import grid_encoding
+
+    return spec, grid_encoding(spec, **request.get("encoding", {}))
+
+
+def _solve(request: dict[str, Any], system, automaton, pi):
+    cost = request.get("cost", "suffix")
+    if request["engine"] == "explicit":
+        from .explicit import solve
+
+        return solve(system, automaton, pi, cost)
+    from .symbolic import solve
+
+    kwargs = {k: request[k] for k in ("backend",) if request.get(k)}
+    return solve(system, automaton, pi, cost, **kwargs)
+
+
+def execute(request: dict[str, Any]) -> dict[str, Any]:
+    """Run one (grid, mission, engine) request; return the measured fields of its row."""
+    row: dict[str, Any] = {}
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    try:
+        from .grid_missions import mission
+        from .ltl.translate import translate
+
+        spec, system = _build(request)
+        row["system_states"] = spec.num_states
+        row["build_seconds"] = time.perf_counter() - wall0
+        t = time.perf_counter()
+        task = mission(request["mission"])
+        automaton = translate(task.formula)
+        row["buchi_states"] = len(automaton.names)
+        row["product_states"] = spec.num_states * len(automaton.names)
+        row["translate_seconds"] = time.perf_counter() - t
+        t = time.perf_counter()
+        lasso = _solve(request, system, automaton, task.pi)
+        row["solve_seconds"] = time.perf_counter() - t
+        row["status"] = "ok"
+        row["cost"] = lasso.cost
+        row["cost_run"] = lasso.cost_run
+        row["product_states"] = lasso.product_states or row["product_states"]
+        row["reachable_states"] = lasso.reachable_states
+        row["cycle_length"] = len(lasso.suffix)
+        for key, field in _STAT_KEYS.items():
+            if key in lasso.stats and row.get(field) is None:
+                row[field] = lasso.stats[key]
+    except Infeasible as err:
+        row.update(status="infeasible", message=str(err))
+    except (MemoryError, ResourceLimit) as err:
+        row.update(status="memory", message=str(err) or type(err).__name__)
+    except Exception as err:  # a bench must record every failure as a row, never lose it
+        row.update(status="error", message=f"{type(err).__name__}: {err}")
+    row["seconds"] = time.perf_counter() - wall0
+    row["cpu_seconds"] = time.process_time() - cpu0
+    row["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    if request["engine"] == "explicit" and row.get("status") == "ok":
+        row.setdefault("backend", None)
+    return row
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    request = json.loads(argv[0])
+    _set_memory_limit(request.get("memory_mb"))
+    row = execute(request)
+    sys.stdout.write(numbers.dumps(row) + "\n")
+    sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
