@@ -56,6 +56,68 @@ def progress(message: str) -> None:
 # ``_COMMANDS`` at the end of this section.
 
 
+# ---- plan (issue 3) -------------------------------------------------------------------------
+def _add_plan(p: argparse.ArgumentParser) -> None:
+    from .result import COST_MODES
+
+    p.add_argument("system", metavar="SYSTEM.json", help="the weighted transition system (JSON, see CONTRACTS.md)")
+    p.add_argument("-f", "--formula", help="the LTL mission; G F pi is conjoined when it is absent")
+    p.add_argument("--pi", required=True, help="the optimizing proposition, a propositional formula (e.g. 'u1 | u2')")
+    p.add_argument("--automaton", metavar="FILE.hoa",
+                   help="the mission as a Büchi automaton (HOA v1) instead of --formula; with both, the "
+                        "automaton is planned on and the plan is also checked against the formula")
+    p.add_argument("--engine", choices=("symbolic", "explicit"), default="symbolic", help="default symbolic")
+    p.add_argument("--cost", choices=COST_MODES, default="suffix",
+                   help="suffix: minimize C (eq. 2, default); run: C' (eq. 5); lex: C' among the runs minimizing C")
+    p.add_argument("--max-states", type=int, default=5000, metavar="N", help="Büchi automaton size limit (default 5000)")
+    p.add_argument("--json", action="store_true", help="print the plan as one JSON document")
+
+
+def _run_plan(args, out: Output) -> int:
+    import warnings
+
+    from .ltl.parse import parse_propositional
+    from .plan import plan as make_plan
+    from .systems.json_io import load_system
+
+    if args.formula is None and args.automaton is None:
+        raise UsageError("give the mission with --formula (or --automaton FILE.hoa)")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            system = load_system(args.system)
+            pi = parse_propositional(args.pi, what="--pi")
+            automaton = None
+            if args.automaton is not None:
+                from .automata.hoa import load_hoa
+
+                automaton = load_hoa(args.automaton)
+            result = make_plan(system, args.formula, pi, automaton=automaton, engine=args.engine,
+                               cost=args.cost, max_states=args.max_states)
+        finally:
+            for w in caught:  # the library warns (duplicate edges); the user sees one line each
+                if issubclass(w.category, UserWarning):
+                    print(f"symplan: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
+    if args.json:
+        out.json(result.to_json())
+        return 0
+
+    def num(x) -> str:
+        return numbers.decimal_text(x) or f"{x.numerator}/{x.denominator}"
+
+    out.write(f"cost {num(result.cost)} (C: the longest time between successive pi-states, repeated forever)")
+    out.write(f"cost_run {num(result.cost_run)} (C': the longest such time over the whole run)")
+    out.write(f"prefix: {' '.join(result.prefix) or '(empty)'}")
+    out.write(f"suffix: {' '.join(result.suffix)}  (repeated)")
+    backend = f", backend {result.backend}" if result.backend else ""
+    out.write(f"engine {result.engine}{backend}, cost mode {result.cost_mode}, "
+              f"{'verified' if result.verified else 'not verified'}")
+    out.write(f"sizes: {result.buchi_states} Büchi states, {result.product_states} product states, "
+              f"{result.reachable_states} reachable")
+    out.write("seconds: " + ", ".join(f"{k} {v:.3f}" for k, v in result.seconds.items()))
+    return 0
+
+
 # ---- bench (issue 7) ------------------------------------------------------------------------
 def _grid_sizes(text: str) -> list[int]:
     sizes = []
@@ -125,6 +187,7 @@ def _run_bench(args, out: Output) -> int:
 
 # ==== end of subcommands ====
 _COMMANDS: list[tuple[str, str, Callable, Callable]] = [
+    ("plan", "plan an optimal run of a weighted transition system under an LTL mission", _add_plan, _run_plan),
     ("bench", "benchmark the engines on scaled road grids", _add_bench, _run_bench),
 ]
 

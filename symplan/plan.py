@@ -1,4 +1,133 @@
-"""Front door (being written)."""
+"""The library's front door: ``plan(system, formula, pi) -> Plan``, verified before it is returned.
 
-def plan(*args, **kwargs):
-    raise NotImplementedError
+Steps, each timed into ``Plan.seconds``: ``translate`` (parse, check the propositions, conjoin
+``G F pi``, LTL → Büchi), ``plan`` (the engine), ``verify`` (``symplan.verify``, which trusts
+nothing the engine computed). A plan that fails verification is a planner bug and raises
+``VerificationError`` instead of being returned.
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+from dataclasses import replace
+from typing import TYPE_CHECKING, Any
+
+from .errors import ModelError, SymplanError, UnknownPropositionError, VerificationError
+from .ltl.syntax import Formula, props
+from .result import COST_MODES, Plan
+from .verify import _as_formulas, check, specification
+
+if TYPE_CHECKING:
+    from .automata.buchi import Buchi
+    from .systems.ts import WeightedTS
+
+__all__ = ["plan", "ENGINES"]
+
+#: Engine name → module providing ``solve(system, automaton, pi, cost="suffix", **options) -> Lasso``.
+ENGINES = {"symbolic": "symplan.symbolic", "explicit": "symplan.explicit"}
+
+
+def _solver(engine: str):
+    if engine not in ENGINES:
+        raise ModelError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
+    solve = getattr(importlib.import_module(ENGINES[engine]), "solve", None)
+    if solve is None:
+        raise SymplanError(f"the {engine} engine is not available in this version of symplan")
+    return solve
+
+
+def _check_propositions(system: WeightedTS, used: frozenset[str]) -> None:
+    unknown = used - system.propositions
+    if unknown:
+        raise UnknownPropositionError(unknown, system.propositions)
+
+
+def plan(
+    system: WeightedTS,
+    formula: Formula | str | None = None,
+    pi: Formula | str | None = None,
+    *,
+    automaton: Buchi | None = None,
+    engine: str = "symbolic",
+    cost: str = "suffix",
+    max_states: int = 5000,
+    verify: bool = True,
+    **engine_options: Any,
+) -> Plan:
+    """Return a run of ``system`` satisfying ``formula ∧ G F pi`` that minimizes the cost ``cost``.
+
+    Parameters
+    ----------
+    system : the weighted transition system T.
+    formula : the mission ϕ (LTL text or a ``Formula``); ``G F pi`` is conjoined unless it is
+        already a top-level conjunct (the paper's form (1)).
+    pi : the optimizing proposition, a propositional formula over the system's propositions.
+    automaton : the mission as a Büchi automaton instead of a formula (then ``formula`` may be
+        ``None`` and nothing is conjoined). The engines still only return runs on which π holds
+        infinitely often — any other run has infinite cost — so the automaton need not say GF π.
+    engine : ``"symbolic"`` (BDDs) or ``"explicit"`` (the paper's Algorithms 1–2).
+    cost : ``"suffix"`` minimizes C (eq. 2), ``"run"`` C′ (eq. 5), ``"lex"`` C′ among the
+        runs minimizing C (Remark 4.12).
+    max_states : the largest Büchi automaton the translation may build (``ResourceLimit``).
+    verify : re-check the plan with ``symplan.verify`` (``Plan.verified``).
+    engine_options : passed to the engine's ``solve``.
+
+    Raises ``UnknownPropositionError`` when the formula or pi names a proposition no state
+    carries, ``Infeasible`` when no run satisfies the specification, ``VerificationError``
+    when the engine's answer does not check out.
+    """
+    if pi is None:
+        raise ModelError("plan needs the optimizing proposition pi")
+    if cost not in COST_MODES:
+        raise ModelError(f"unknown cost mode {cost!r}; choose one of {', '.join(COST_MODES)}")
+    solve = _solver(engine)
+    seconds: dict[str, float] = {}
+
+    if formula is None and automaton is None:
+        raise ModelError("plan needs a formula or an automaton")
+    given_automaton = automaton
+
+    start = time.perf_counter()
+    mission, pi = _as_formulas(formula, pi)
+    _check_propositions(system, props(pi) | (props(mission) if mission is not None else frozenset()))
+    if automaton is None:
+        from .ltl.translate import translate
+
+        automaton = translate(specification(mission, pi), max_states=max_states)
+    else:
+        _check_propositions(system, automaton.ap)
+    seconds["translate"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    lasso = solve(system, automaton, pi, cost=cost, **engine_options)
+    seconds["plan"] = time.perf_counter() - start
+
+    names = system.names
+    result = Plan(
+        prefix=tuple(names[q] for q in lasso.prefix),
+        suffix=tuple(names[q] for q in lasso.suffix),
+        cost=lasso.cost,
+        cost_run=lasso.cost_run,
+        cost_mode=cost,
+        engine=engine,
+        backend=lasso.stats.get("backend"),
+        buchi_states=automaton.num_states,
+        product_states=system.num_states * automaton.num_states,
+        reachable_states=lasso.reachable_states,
+        seconds=seconds,
+        buchi_path=lasso.buchi_path,
+        stats=lasso.stats,
+    )
+    if not verify:
+        return result
+    start = time.perf_counter()
+    # Against the formula itself (by lasso semantics, independent of the translation), and
+    # against the automaton when the user gave one.
+    reasons = check(system, mission, pi, result, automaton=given_automaton)
+    seconds["verify"] = time.perf_counter() - start
+    if reasons:
+        raise VerificationError(
+            f"the {engine} engine returned a plan that does not verify: {'; '.join(reasons)}"
+        )
+    return replace(result, seconds=dict(seconds), verified=True)

@@ -1,4 +1,172 @@
-"""Verification (being written)."""
+"""Check a plan without trusting the planner that made it.
 
-def verify(*args, **kwargs):
-    raise NotImplementedError
+A plan is accepted only if, recomputed from the system alone,
+
+1. the lasso is a run of the system: it starts at the initial state and every step, including
+   the one from the last suffix state back to the first, is an edge;
+2. the specification holds on it: the formula with ``G F pi`` conjoined, by the direct lasso
+   semantics of ``symplan.ltl.lasso`` (no automaton involved) — or, when the mission comes as
+   an automaton, the automaton accepts the run's word and π holds somewhere on the suffix;
+3. both costs (COMMON cost semantics: C of eq. 2 and C′ of eq. 5) computed here from the
+   system's exact weights equal the ones the plan reports.
+
+``check`` lists every reason a plan fails; ``verify`` is ``not check(...)``.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any, Sequence
+
+from .errors import ModelError
+from .ltl.syntax import Finally, Formula, Globally, conj, evaluate
+
+if TYPE_CHECKING:
+    from .automata.buchi import Buchi
+    from .result import Lasso, Plan
+    from .systems.ts import WeightedTS
+
+__all__ = ["verify", "check", "lasso_costs", "specification"]
+
+
+def specification(formula: Formula, pi: Formula) -> Formula:
+    """Return φ = formula ∧ G F pi (the paper's form (1)); a top-level ``G F pi`` conjunct is not repeated."""
+    return conj(formula, Globally(Finally(pi)))
+
+
+def _as_formulas(formula: Formula | str | None, pi: Formula | str) -> tuple[Formula | None, Formula]:
+    from .ltl.parse import parse, parse_propositional  # lazily: ``import symplan`` stays cheap
+
+    if isinstance(formula, str):
+        formula = parse(formula)
+    if isinstance(pi, str):
+        pi = parse_propositional(pi, what="pi")
+    return formula, pi
+
+
+def lasso_costs(
+    system: WeightedTS, prefix: Sequence[int], suffix: Sequence[int], pi: Formula
+) -> tuple[Fraction | None, Fraction | None]:
+    """Return ``(C, C′)`` of the run ``prefix · suffix^ω`` (state indices), ``None`` where infinite.
+
+    C is the largest gap between successive π-positions in the periodic part; C′ the largest
+    over the whole run (the time before the first π-position is not a gap). Both are found
+    on prefix + suffix + suffix: every gap of the run already occurs there, the second copy
+    supplying the gap that wraps around the cycle. Raises ``ModelError`` if a step is no edge.
+    """
+    walk = [*prefix, *suffix, *suffix]
+    start = len(prefix)
+    times_pi: list[tuple[int, Fraction]] = []  # (position, time) of the π-positions
+    t = Fraction(0)
+    for i, q in enumerate(walk):
+        if i:
+            w = system.weight(walk[i - 1], q)
+            if w is None:
+                raise ModelError(
+                    f"step {i} ({system.names[walk[i - 1]]!r} -> {system.names[q]!r}) is not an edge"
+                )
+            t += w
+        if evaluate(pi, system.labels[q]):
+            times_pi.append((i, t))
+    if not any(i >= start for i, _ in times_pi):
+        return None, None
+    gaps = [(j, b - a) for (j, a), (_, b) in zip(times_pi, times_pi[1:])]  # j: where the gap starts
+    cost = max(g for j, g in gaps if j >= start)
+    cost_run = max(g for _, g in gaps)
+    return cost, cost_run
+
+
+def _indices(system: WeightedTS, states: Sequence[Any], part: str, reasons: list[str]) -> list[int]:
+    """Resolve state names (a Plan) or indices (a Lasso) to indices, noting the unknown ones."""
+    out = []
+    for k, s in enumerate(states):
+        if isinstance(s, str):
+            try:
+                out.append(system.index(s))
+            except KeyError:
+                reasons.append(f"{part}[{k}] = {s!r} is not a state of the system")
+        elif isinstance(s, int) and 0 <= s < system.num_states:
+            out.append(s)
+        else:
+            reasons.append(f"{part}[{k}] = {s!r} is not a state of the system")
+    return out
+
+
+def _path_faults(system: WeightedTS, prefix: list[int], suffix: list[int]) -> list[str]:
+    names = system.names
+    if not suffix:
+        return ["the suffix is empty (a lasso needs a cycle)"]
+    faults = []
+    run = prefix + suffix
+    if run[0] != system.initial:
+        faults.append(f"the run starts at {names[run[0]]!r}, not at the initial state {names[system.initial]!r}")
+    for k, (a, b) in enumerate(zip(run, run[1:] + [suffix[0]])):
+        if system.weight(a, b) is None:
+            where = "the step back to the suffix's start" if k == len(run) - 1 else f"step {k + 1}"
+            faults.append(f"{where}, {names[a]!r} -> {names[b]!r}, is not an edge of the system")
+    return faults
+
+
+def check(
+    system: WeightedTS,
+    formula: Formula | str | None,
+    pi: Formula | str,
+    plan: Plan | Lasso,
+    *,
+    automaton: Buchi | None = None,
+) -> list[str]:
+    """Return the reasons ``plan`` is not a correct answer for (system, formula, pi); empty if it is.
+
+    ``formula`` and ``pi`` may be text or formulas; ``formula`` may be ``None`` when the mission
+    is given as ``automaton`` (then its acceptance and GF π are checked on the run).
+    ``plan`` may be a ``Plan`` (state names) or an engine's ``Lasso`` (state indices).
+    """
+    if formula is None and automaton is None:
+        raise ModelError("verify needs a formula or an automaton to check the run against")
+    formula, pi = _as_formulas(formula, pi)
+    reasons: list[str] = []
+    prefix = _indices(system, plan.prefix, "prefix", reasons)
+    suffix = _indices(system, plan.suffix, "suffix", reasons)
+    if reasons:
+        return reasons
+    path_faults = _path_faults(system, prefix, suffix)
+    reasons += path_faults
+    if not suffix:
+        return reasons
+    pre_word = [system.labels[q] for q in prefix]
+    cycle_word = [system.labels[q] for q in suffix]
+    if not any(evaluate(pi, letter) for letter in cycle_word):
+        reasons.append(f"pi ({pi}) never holds on the suffix, so G F pi fails and the cost is infinite")
+    if formula is not None:
+        from .ltl.lasso import holds_on_lasso
+
+        if not holds_on_lasso(specification(formula, pi), pre_word, cycle_word):
+            reasons.append(f"the run violates the specification {specification(formula, pi)}")
+    if automaton is not None and not automaton.accepts_lasso(pre_word, cycle_word):
+        reasons.append("the automaton does not accept the run's word")
+    if path_faults:
+        return reasons  # the costs of a non-run mean nothing
+    cost, cost_run = lasso_costs(system, prefix, suffix, pi)
+    for what, reported, actual in (("cost", plan.cost, cost), ("cost_run", plan.cost_run, cost_run)):
+        if actual is not None and Fraction(reported) != actual:
+            reasons.append(f"{what} is reported as {_show(reported)} but the run's is {_show(actual)}")
+    return reasons
+
+
+def verify(
+    system: WeightedTS,
+    formula: Formula | str | None,
+    pi: Formula | str,
+    plan: Plan | Lasso,
+    *,
+    automaton: Buchi | None = None,
+) -> bool:
+    """Tell whether ``plan`` is a run of ``system`` satisfying formula ∧ GF pi at exactly its reported costs."""
+    return not check(system, formula, pi, plan, automaton=automaton)
+
+
+def _show(value: Any) -> str:
+    from .numbers import decimal_text
+
+    value = Fraction(value)
+    return decimal_text(value) or f"{value.numerator}/{value.denominator}"
