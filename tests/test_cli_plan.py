@@ -1,0 +1,143 @@
+"""`symplan plan`: the CONTRACTS.md document, exit codes, one-line errors and warnings."""
+
+from __future__ import annotations
+
+import importlib
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from symplan.cli import main
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from test_plan_api import brute_force_solve  # noqa: E402  (the reference engine of the API tests)
+
+FIG2 = str(Path(__file__).resolve().parents[1] / "encodings" / "examples" / "fig2.json")
+MISSION = "GF gather & GF upload & GF recharge"
+GF_RECHARGE_HOA = """HOA: v1
+States: 2
+Start: 0
+AP: 1 "recharge"
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+--BODY--
+State: 0
+[0] 1
+[!0] 0
+State: 1 {0}
+[0] 1
+[!0] 0
+--END--
+"""
+
+
+@pytest.fixture
+def fake_engines(monkeypatch):
+    for name in ("explicit", "symbolic"):
+        module = importlib.import_module(f"symplan.{name}")
+        monkeypatch.setattr(module, "solve", brute_force_solve, raising=False)
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_json_document_as_in_the_contract(capsys, fake_engines, tmp_path):
+    hoa = tmp_path / "gf_recharge.hoa"
+    hoa.write_text(GF_RECHARGE_HOA)
+    code, out, err = run(capsys, "plan", FIG2, "--automaton", str(hoa), "--pi", "upload", "--engine", "explicit", "--json")
+    assert (code, err) == (0, "")
+    doc = json.loads(out)
+    assert doc["status"] == "ok" and doc["engine"] == "explicit" and doc["verified"] is True
+    assert doc["cost"] == 7 and doc["cost_run"] == 7
+    assert doc["prefix"][:1] == ["q0"] or doc["suffix"][0] == "q0"
+    assert (doc["buchi_states"], doc["product_states"], doc["reachable_states"]) == (2, 8, 4)
+    assert {"translate", "plan"} <= set(doc["seconds"])
+
+
+def test_human_summary(capsys, fake_engines, tmp_path):
+    hoa = tmp_path / "gf_recharge.hoa"
+    hoa.write_text(GF_RECHARGE_HOA)
+    code, out, err = run(capsys, "plan", FIG2, "--automaton", str(hoa), "--pi", "upload", "--engine", "explicit")
+    assert code == 0
+    lines = out.splitlines()
+    assert lines[0].startswith("cost 7 ") and lines[1].startswith("cost_run 7 ")
+    assert lines[2].startswith("prefix: ") and lines[3].startswith("suffix: ")
+    assert "verified" in out and "2 Büchi states, 8 product states, 4 reachable" in out
+
+
+def test_infeasible_exits_1(capsys, fake_engines, tmp_path):
+    hoa = tmp_path / "gf_recharge.hoa"
+    hoa.write_text(GF_RECHARGE_HOA)
+    argv = ["plan", FIG2, "--automaton", str(hoa), "--pi", "gather & upload", "--engine", "explicit"]
+    code, out, err = run(capsys, *argv)
+    assert (code, out) == (1, "")
+    assert err == "symplan: no run of the system satisfies the specification\n"
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 1
+    assert json.loads(out) == {"status": "infeasible", "message": "no run of the system satisfies the specification"}
+
+
+def test_duplicate_edges_warn_on_one_stderr_line(capsys, fake_engines, tmp_path):
+    system = json.loads(Path(FIG2).read_text())
+    system["edges"].append({"from": "q0", "to": "q2", "weight": 5})
+    path = tmp_path / "dup.json"
+    path.write_text(json.dumps(system))
+    hoa = tmp_path / "gf_recharge.hoa"
+    hoa.write_text(GF_RECHARGE_HOA)
+    code, out, err = run(capsys, "plan", str(path), "--automaton", str(hoa), "--pi", "upload", "--engine", "explicit", "--json")
+    assert code == 0 and json.loads(out)["cost"] == 7  # the cheaper q0 -> q2 (2) was kept
+    assert err == (
+        f"symplan: warning: {path}: edge 'q0' -> 'q2' is given 2 times (weights 2, 5); keeping the smallest, 2\n"
+    )
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--formula", "GF gather", "--pi", "lot"],
+         "unknown proposition 'lot'; the system's propositions are 'gather', 'recharge', 'upload'"),
+        (["--formula", "GF (gather", "--pi", "upload"], "at column"),
+        (["--formula", "GF gather", "--pi", "F upload"], "--pi must be propositional"),
+        (["--pi", "upload"], "give the mission with --formula"),
+        (["--formula", "GF gather"], "the following arguments are required: --pi"),
+        (["--formula", "GF gather", "--pi", "upload", "--engine", "quantum"], "invalid choice: 'quantum'"),
+        (["--formula", "GF gather", "--pi", "upload", "--cost", "average"], "invalid choice: 'average'"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(capsys, fake_engines, argv, message):
+    code, out, err = run(capsys, "plan", FIG2, *argv)
+    assert (code, out) == (2, "")
+    assert err.startswith("symplan: error: ") and err.count("\n") == 1
+    assert message in err
+    code, out, err = run(capsys, "plan", FIG2, *argv, "--json")
+    assert code == 2 and json.loads(out)["status"] == "error"
+
+
+def test_bad_system_file_exits_2_naming_the_file(capsys, tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text('{"initial": "q0", "states": {"q0": {}}, "edges": [{"from": "q0", "to": "q1", "weight": 1}]}')
+    code, out, err = run(capsys, "plan", str(path), "--formula", "GF a", "--pi", "a", "--engine", "explicit")
+    assert code == 2
+    assert err == f"symplan: error: {path}: edge 'q0' -> 'q1': unknown target state 'q1'\n"
+    code, out, err = run(capsys, "plan", str(tmp_path / "none.json"), "--formula", "GF a", "--pi", "a")
+    assert code == 2 and "none.json: cannot read the file" in err
+
+
+def test_subprocess_reports_bad_input_without_traceback(tmp_path):
+    path = tmp_path / "blocking.json"
+    path.write_text('{"initial": "a", "states": {"a": {"props": ["u"]}, "b": {}}, '
+                    '"edges": [{"from": "a", "to": "b", "weight": 1}]}')
+    proc = subprocess.run(
+        [sys.executable, "-m", "symplan", "plan", str(path), "--formula", "GF u", "--pi", "u"],
+        capture_output=True, text=True, timeout=60,
+    )
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr == (
+        f"symplan: error: {path}: state 'b' has no outgoing edge (the system must be non-blocking)\n"
+    )

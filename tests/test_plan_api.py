@@ -1,0 +1,142 @@
+"""symplan.plan: propositions checked, GF pi conjoined, engines dispatched, every answer verified."""
+
+from __future__ import annotations
+
+import importlib
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+import symplan
+from symplan.automata.buchi import Buchi
+from symplan.errors import Infeasible, ModelError, UnknownPropositionError, VerificationError
+from symplan.ltl.syntax import TRUE, Not, Prop, evaluate
+from symplan.result import Lasso
+from symplan.systems import load_system
+from symplan.verify import lasso_costs
+
+FIG2 = load_system(Path(__file__).resolve().parents[1] / "encodings" / "examples" / "fig2.json")
+KEYS = {"suffix": lambda c: (c[0],), "run": lambda c: (c[1],), "lex": lambda c: c}
+
+
+def brute_force_solve(system, automaton, pi, cost="suffix", max_len=7, **options):
+    """Return the cheapest lasso of at most ``max_len`` states that the automaton accepts, π in its cycle."""
+    best = None
+    paths = [(system.initial,)]
+    while paths:
+        path = paths.pop()
+        for k in range(len(path)):  # the suffix path[k:] if its last state steps to path[k]
+            if system.weight(path[-1], path[k]) is None:
+                continue
+            prefix, suffix = path[:k], path[k:]
+            if not any(evaluate(pi, system.labels[q]) for q in suffix):
+                continue
+            if not automaton.accepts_lasso([system.labels[q] for q in prefix], [system.labels[q] for q in suffix]):
+                continue
+            costs = lasso_costs(system, prefix, suffix, pi)
+            key = (KEYS[cost](costs), len(path), path, k)
+            if best is None or key < best[0]:
+                best = (key, prefix, suffix, costs)
+        if len(path) < max_len:
+            paths.extend(path + (d,) for d, _ in system.successors[path[-1]])
+    if best is None:
+        raise Infeasible()
+    _, prefix, suffix, (c, c_run) = best
+    return Lasso(prefix=prefix, suffix=suffix, cost=c, cost_run=c_run, product_states=0,
+                 reachable_states=len(system.names), stats={"backend": "brute", "options": options})
+
+
+def gf_automaton(name: str) -> Buchi:
+    """G F name: the accepting state is entered on reading ``name``."""
+    p = Prop(name)
+    return Buchi(names=("wait", "seen"), initial={0}, accepting={1},
+                 edges=[(s, p, 1) for s in (0, 1)] + [(s, Not(p), 0) for s in (0, 1)])
+
+
+@pytest.fixture
+def engines(monkeypatch):
+    """Both engines replaced by the brute force, recording which one ran."""
+    calls = []
+    for name in ("explicit", "symbolic"):
+        module = importlib.import_module(f"symplan.{name}")
+
+        def solve(system, automaton, pi, cost="suffix", _name=name, **options):
+            calls.append((_name, cost, options))
+            return brute_force_solve(system, automaton, pi, cost=cost, **options)
+
+        monkeypatch.setattr(module, "solve", solve, raising=False)
+    return calls
+
+
+def test_plans_the_papers_run_from_an_automaton(engines):
+    # GF recharge forces q3; the optimum C = 7 is the caption's cycle (encodings/examples/README.md).
+    result = symplan.plan(FIG2, None, "upload", automaton=gf_automaton("recharge"), engine="explicit")
+    assert (result.cost, result.cost_run) == (7, 7)
+    assert result.run[0] == "q0" and sorted(result.suffix) == ["q0", "q0", "q1", "q2", "q2", "q3"]
+    assert result.verified is True
+    assert result.engine == "explicit" and result.backend == "brute"
+    assert (result.buchi_states, result.product_states, result.reachable_states) == (2, 8, 4)
+    assert set(result.seconds) == {"translate", "plan", "verify"}
+    assert engines == [("explicit", "suffix", {})]
+
+
+def test_dispatches_to_the_named_engine_with_cost_and_options(engines):
+    symplan.plan(FIG2, None, "upload", automaton=gf_automaton("gather"), engine="symbolic", cost="lex", max_len=5)
+    symplan.plan(FIG2, None, "upload", automaton=gf_automaton("gather"), engine="explicit", cost="run")
+    assert engines == [("symbolic", "lex", {"max_len": 5}), ("explicit", "run", {})]
+
+
+def test_verify_false_skips_the_check(engines):
+    result = symplan.plan(FIG2, None, "upload", automaton=gf_automaton("gather"), engine="explicit", verify=False)
+    assert result.verified is None and "verify" not in result.seconds
+    assert result.cost == 4  # q0 q2 q1: 2 + 1 + 1
+
+
+def test_infeasible_is_raised(engines):
+    with pytest.raises(Infeasible, match="no run of the system satisfies the specification"):
+        symplan.plan(FIG2, None, "gather & upload", automaton=gf_automaton("recharge"), engine="explicit")
+
+
+def test_unknown_propositions_are_listed_with_the_known_ones(engines):
+    with pytest.raises(UnknownPropositionError) as err:
+        symplan.plan(FIG2, "GF gahter & GF upload", "upload | uplaod", engine="explicit")
+    assert str(err.value) == (
+        "unknown propositions 'gahter', 'uplaod'; the system's propositions are "
+        "'gather', 'recharge', 'upload'"
+    )
+    with pytest.raises(UnknownPropositionError, match="unknown proposition 'lot'"):
+        symplan.plan(FIG2, None, "upload", automaton=gf_automaton("lot"), engine="explicit")
+    assert engines == []
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"engine": "quantum"}, "unknown engine 'quantum'; choose one of symbolic, explicit"),
+        ({"cost": "average"}, "unknown cost mode 'average'; choose one of suffix, run, lex"),
+    ],
+)
+def test_unknown_engine_or_cost_mode_lists_the_choices(engines, options, message):
+    with pytest.raises(ModelError, match=message):
+        symplan.plan(FIG2, "GF gather", "upload", **options)
+
+
+def test_a_wrong_answer_from_an_engine_is_never_returned(monkeypatch):
+    def lying_solve(system, automaton, pi, cost="suffix", **options):
+        return Lasso(prefix=(), suffix=(0, 2, 1), cost=Fraction(3), cost_run=Fraction(3),
+                     product_states=0, reachable_states=0)
+
+    monkeypatch.setattr(importlib.import_module("symplan.explicit"), "solve", lying_solve, raising=False)
+    with pytest.raises(VerificationError, match="cost is reported as 3 but the run's is 4"):
+        symplan.plan(FIG2, None, "upload", automaton=gf_automaton("gather"), engine="explicit")
+
+
+def test_pi_must_be_propositional(engines):
+    with pytest.raises(symplan.LTLSyntaxError, match="pi must be propositional"):
+        symplan.plan(FIG2, "GF gather", "F upload", engine="explicit")
+
+
+def test_needs_a_mission(engines):
+    with pytest.raises(ModelError, match="needs a formula or an automaton"):
+        symplan.plan(FIG2, None, "upload", engine="explicit")
