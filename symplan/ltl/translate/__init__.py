@@ -1,0 +1,81 @@
+"""Translate LTL formulas to state-based Büchi automata (paper, Def. 2.3), natively.
+
+The pipeline of Gastin & Oddoux (CAV 2001, LTL2BA), each stage with its simplifications,
+followed by simulation-based reductions:
+
+    formula ─nnf/simplify─▶ very weak alternating automaton (alternating.py)
+            ─▶ transition-based generalized Büchi (generalized.py) ─reduce─▶
+            ─▶ state-based Büchi (degeneralize.py) ─reduce─▶ Buchi
+
+An unsatisfiable formula gives the automaton with zero states (no initial state): it accepts
+nothing. Same formula, same automaton: states are numbered q0, q1, … breadth first from the
+initial states, q0 initial.
+"""
+
+from __future__ import annotations
+
+from ...automata.buchi import Buchi
+from ...automata.reduce import Graph, new_manager, simulation_reduce, to_buchi
+from ..syntax import Formula, props
+from .alternating import build_alternating
+from .degeneralize import degeneralize
+from .generalized import build_generalized
+
+__all__ = ["translate"]
+
+
+def _nnf(f: Formula) -> Formula:
+    try:
+        from ..normal import nnf
+    except ImportError:
+        from ._nnf import nnf
+    return nnf(f)
+
+
+def _simplify(f: Formula) -> Formula:
+    try:
+        from ..normal import simplify
+    except ImportError:
+        return f
+    return simplify(f)
+
+
+def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool = True) -> Buchi:
+    """Return a state-based Büchi automaton accepting exactly the words satisfying ``formula``.
+
+    ``formula`` is a Formula or text (parsed with ``symplan.ltl.parse.parse``). Every
+    intermediate automaton (alternating, generalized, Büchi) is limited to ``max_states``
+    states; beyond, ``ResourceLimit`` is raised before memory runs out. ``simplify`` applies
+    the sound LTL rewrites of ``symplan.ltl.normal`` first.
+    """
+    if isinstance(formula, str):
+        from ..parse import parse
+
+        formula = parse(formula)
+    ap = tuple(sorted(props(formula)))
+    f = _nnf(formula)
+    if simplify:
+        f = _nnf(_simplify(f))
+    vwaa = build_alternating(f, ap, max_states)
+    gba = build_generalized(vwaa, max_states)
+    bdd = new_manager(ap)
+    cube_bdd: dict = {}
+
+    def label(cube) -> object:
+        u = cube_bdd.get(cube)
+        if u is None:
+            pos, neg = cube
+            u = bdd.true
+            for i, p in enumerate(ap):
+                if pos >> i & 1:
+                    u &= bdd.var(p)
+                elif neg >> i & 1:
+                    u &= ~bdd.var(p)
+            cube_bdd[cube] = u
+        return u
+
+    edges = tuple((s, label(c), m, d) for s, c, m, d in gba.edges)
+    g = Graph(bdd, ap, len(gba.states), gba.initial, edges, gba.num_marks, None)
+    g = simulation_reduce(g)
+    g = simulation_reduce(degeneralize(g, max_states))
+    return to_buchi(g)

@@ -1,0 +1,177 @@
+"""The translator: language correctness on random formulas and lassos, sizes, limits, determinism."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from symplan.errors import ResourceLimit
+from symplan.ltl.lasso import LassoWord
+from symplan.ltl.parse import parse
+from symplan.ltl.syntax import (
+    FALSE, TRUE, And, Equiv, Finally, Formula, Globally, Implies, Next, Not, Or, Prop, Release,
+    StrongRelease, Until, WeakUntil, Xor, props,
+)
+from symplan.ltl.translate import translate
+
+PI = "(u1 | u2)"
+GATHER = "(g1 | g2 | g3)"
+B_CLAUSE = f"G({PI} -> X((!u1 & !u2) U {GATHER}))"
+D_CLAUSE = f"G({GATHER} -> X(!{GATHER} U {PI}))"
+A = f"GF {GATHER} & GF {PI}"
+C = f"GF g1 & GF g2 & GF g3 & GF {PI} & {B_CLAUSE}"
+D = f"{C} & {D_CLAUSE}"
+# The paper's section 5.2, formula (1) form with π = u1 ∨ u2.
+MISSIONS = {
+    "A": A,
+    "B": f"{A} & {B_CLAUSE}",
+    "C": C,
+    "D": D,
+    "E": "((!g1 & !g2) U g3) & G(g3 -> X((!g2 & !g3) U (g1 & X((!g1 & !g3) U (g2 & X((!g1 & !g2) U g3))))))"
+         f" & {B_CLAUSE} & {D_CLAUSE} & GF {PI}",
+    "F": f"{D} & G !(i4 & X i2)",
+    "G": f"{D} & G(g3 -> (!u1 U u2))",
+}
+LTL2BA_STATES = {"A": 3, "B": 7, "C": 11, "D": 18, "E": 49, "F": 36, "G": 27}
+
+UNARY = (Not, Next, Finally, Globally)
+BINARY = (And, Or, Until, Release, WeakUntil, StrongRelease, Implies, Equiv, Xor)
+
+
+def random_formula(rng: random.Random, names: list[str], size: int) -> Formula:
+    """Return a random formula with about ``size`` operators over ``names``."""
+    if size <= 0:
+        r = rng.random()
+        if r < 0.05:
+            return rng.choice((TRUE, FALSE))
+        return Prop(rng.choice(names))
+    if rng.random() < 0.35:
+        return rng.choice(UNARY)(random_formula(rng, names, size - 1))
+    k = rng.randint(0, size - 1)
+    left, right = random_formula(rng, names, k), random_formula(rng, names, size - 1 - k)
+    kind = rng.choice(BINARY)
+    return kind((left, right)) if kind in (And, Or) else kind(left, right)
+
+
+def random_lasso(rng: random.Random, names: list[str]):
+    def letter():
+        return frozenset(p for p in names if rng.random() < 0.5)
+
+    prefix = [letter() for _ in range(rng.randint(0, 4))]
+    cycle = [letter() for _ in range(rng.randint(1, 4))]
+    return prefix, cycle
+
+
+def check_language(f: Formula, names: list[str], rng: random.Random, lassos: int, seed) -> None:
+    b = translate(f)
+    for _ in range(lassos):
+        prefix, cycle = random_lasso(rng, names)
+        want = LassoWord(prefix, cycle).holds(f)
+        got = b.accepts_lasso(prefix, cycle)
+        assert got == want, (
+            f"seed {seed}: {f} on prefix {[sorted(a) for a in prefix]} "
+            f"cycle {[sorted(a) for a in cycle]}: automaton says {got}, semantics {want}"
+        )
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_random_formulas_accept_exactly_their_lassos(seed):
+    rng = random.Random(seed)
+    for _ in range(55):
+        names = ["a", "b", "c", "d"][: rng.randint(2, 4)]
+        f = random_formula(rng, names, rng.randint(1, 7))
+        check_language(f, names, rng, 25, seed)
+
+
+def _letters_of(guard, names):
+    from itertools import product
+
+    from symplan.ltl.syntax import evaluate
+
+    out = []
+    for bits in product((False, True), repeat=len(names)):
+        letter = frozenset(p for p, b in zip(names, bits) if b)
+        if evaluate(guard, letter):
+            out.append(letter)
+    return out
+
+
+def sample_accepted(b, names, rng: random.Random):
+    """Return a random lasso the automaton accepts (a walk closing at an accepting state), or None."""
+    if not b.initial:
+        return None
+    for _ in range(50):
+        s = rng.choice(sorted(b.initial))
+        word, states = [], [s]
+        for _ in range(rng.randint(1, 12)):
+            if not b.out_edges[s]:
+                break
+            guard, s = rng.choice(b.out_edges[s])
+            word.append(rng.choice(_letters_of(guard, names)))
+            states.append(s)
+        # Close a cycle: the latest earlier visit of the last state with an accepting state between.
+        last = states[-1]
+        for i in range(len(states) - 2, -1, -1):
+            if states[i] == last and any(q in b.accepting for q in states[i + 1:]):
+                return word[:i], word[i:]
+    return None
+
+
+def robot_lasso(rng: random.Random, names: list[str]):
+    """Return a lasso whose letters hold at most one proposition, like a robot's locations."""
+    def letter():
+        return frozenset([rng.choice(names)]) if rng.random() < 0.8 else frozenset()
+
+    return [letter() for _ in range(rng.randint(0, 3))], [letter() for _ in range(rng.randint(1, 7))]
+
+
+@pytest.mark.parametrize("case", sorted(MISSIONS))
+def test_missions_accept_exactly_their_lassos(case):
+    seed = ord(case)
+    rng = random.Random(seed)
+    f = parse(MISSIONS[case])
+    names = sorted(props(f))
+    b, not_b = translate(f), translate(Not(f))
+    words = [robot_lasso(rng, names) for _ in range(300)] + [random_lasso(rng, names) for _ in range(100)]
+    words += [w for w in (sample_accepted(b, names, rng) for _ in range(60)) if w]
+    words += [w for w in (sample_accepted(not_b, names, rng) for _ in range(60)) if w]
+    positives = 0
+    for prefix, cycle in words:
+        want = LassoWord(prefix, cycle).holds(f)
+        positives += want
+        assert b.accepts_lasso(prefix, cycle) == want, f"seed {seed}: case {case}, {prefix} {cycle}"
+        assert not_b.accepts_lasso(prefix, cycle) == (not want), f"seed {seed}: ¬case {case}"
+    assert positives >= 20  # the sample really exercised accepting behaviour
+
+
+@pytest.mark.parametrize("case", sorted(MISSIONS))
+def test_missions_are_no_larger_than_ltl2ba(case):
+    assert translate(MISSIONS[case]).num_states <= LTL2BA_STATES[case]
+
+
+def test_unsatisfiable_formula_gives_the_empty_automaton():
+    b = translate("G a & F !a")
+    assert b.num_states == 0 and not b.initial
+    assert not b.accepts_lasso([], [frozenset({"a"})])
+
+
+def test_valid_formula_accepts_everything():
+    b = translate("G(a | !a)")
+    assert b.num_states == 1 and b.accepts_lasso([], [frozenset()])
+
+
+def test_state_limit_raises_resource_limit():
+    f = " & ".join(f"GF p{i}" for i in range(8))
+    with pytest.raises(ResourceLimit, match="exceeds 5 states"):
+        translate(f, max_states=5)
+
+
+def test_same_formula_same_automaton():
+    f = MISSIONS["E"]
+    assert translate(f) == translate(f)
+    assert translate(f).names[0] == "q0" and 0 in translate(f).initial
+
+
+def test_ap_is_the_formulas_propositions():
+    assert translate("G(a -> F b) & X (c | !c)").ap == {"a", "b", "c"}
