@@ -141,3 +141,38 @@ def test_subprocess_reports_bad_input_without_traceback(tmp_path):
     assert proc.stderr == (
         f"symplan: error: {path}: state 'b' has no outgoing edge (the system must be non-blocking)\n"
     )
+
+
+def test_subprocess_plans_fig2_with_the_explicit_engine():
+    proc = subprocess.run(
+        [sys.executable, "-m", "symplan", "plan", FIG2, "--formula", MISSION, "--pi", "upload",
+         "--engine", "explicit", "--cost", "lex", "--json"],
+        capture_output=True, text=True, timeout=60,
+    )
+    assert (proc.returncode, proc.stderr) == (0, "")
+    doc = json.loads(proc.stdout)
+    assert doc["status"] == "ok" and doc["verified"] is True and doc["cost_mode"] == "lex"
+    assert (doc["cost"], doc["cost_run"]) == (7, 7)
+    run = doc["prefix"] + doc["suffix"]
+    assert run[0] == "q0" and {"q1", "q3"} <= set(doc["suffix"])
+
+
+def test_formula_and_real_engine_in_process(capsys):
+    code, out, err = run(capsys, "plan", FIG2, "-f", "G !recharge", "--pi", "upload", "--engine", "explicit", "--json")
+    assert (code, err) == (0, "")
+    doc = json.loads(out)
+    assert doc["cost"] == 4 and "q3" not in doc["prefix"] + doc["suffix"]
+    code, out, err = run(capsys, "plan", FIG2, "-f", "GF recharge & G !upload", "--pi", "gather", "--engine", "explicit")
+    assert (code, out, err) == (1, "", "symplan: no run of the system satisfies the specification\n")
+
+
+@pytest.mark.parametrize("w1, w2, text", [("0.1", "0.2", '"cost": 0.3,'), (2.54, "1/3", '"cost": "431/150",')])
+def test_costs_are_printed_exactly(capsys, tmp_path, w1, w2, text):
+    path = tmp_path / "two.json"
+    path.write_text(json.dumps({
+        "initial": "a", "states": {"a": {"props": ["u"]}, "b": {}},
+        "edges": [{"from": "a", "to": "b", "weight": w1}, {"from": "b", "to": "a", "weight": w2}],
+    }))
+    code, out, err = run(capsys, "plan", str(path), "-f", "true", "--pi", "u", "--engine", "explicit", "--json")
+    assert code == 0
+    assert text in out  # 0.1 + 0.2 is 0.3, and 2.54 + 1/3 has no finite decimal

@@ -140,3 +140,42 @@ def test_pi_must_be_propositional(engines):
 def test_needs_a_mission(engines):
     with pytest.raises(ModelError, match="needs a formula or an automaton"):
         symplan.plan(FIG2, None, "upload", engine="explicit")
+
+
+# -- the real explicit engine, end to end (formula → translate → solve → verify) --------------------
+
+@pytest.mark.parametrize(
+    "formula, pi, cost, cost_run",
+    [
+        # q0 q2 q1 (2 + 1 + 1); the wait before the first upload is not a gap, so C' = C.
+        ("GF gather & GF upload", "upload", 4, 4),
+        # GF recharge forces q3: the caption's q0 q2 q1 q0 q2 q3 with gaps 6 and 7.
+        ("GF gather & GF upload & GF recharge", "upload", 7, 7),
+        # pi = recharge: the cycle q0 q2 q3 (2 + 3 + 4) is the only way back to q3.
+        ("GF gather", "recharge", 9, 9),
+        # Never upload at q3: uploads only at q1, every 4.
+        ("G !recharge", "upload", 4, 4),
+    ],
+)
+@pytest.mark.parametrize("mode", ["suffix", "run", "lex"])
+def test_fig2_optima_with_the_explicit_engine(formula, pi, cost, cost_run, mode):
+    result = symplan.plan(FIG2, formula, pi, engine="explicit", cost=mode)
+    assert (result.cost, result.cost_run) == (cost, cost_run)
+    assert result.verified is True and result.engine == "explicit"
+    assert result.product_states == FIG2.num_states * result.buchi_states
+
+
+def test_gf_pi_already_in_the_formula_is_not_conjoined_twice():
+    with_it = symplan.plan(FIG2, "GF gather & GF upload", "upload", engine="explicit")
+    without = symplan.plan(FIG2, "GF gather", "upload", engine="explicit")
+    assert with_it.buchi_states == without.buchi_states
+    assert (with_it.cost, with_it.run) == (without.cost, without.run)
+
+
+def test_infeasible_with_the_explicit_engine():
+    # Recharging means uploading at q3, which the formula forbids.
+    with pytest.raises(Infeasible):
+        symplan.plan(FIG2, "GF recharge & G !upload", "gather", engine="explicit")
+    # pi never holds on any state.
+    with pytest.raises(Infeasible):
+        symplan.plan(FIG2, "GF gather", "gather & upload", engine="explicit")
