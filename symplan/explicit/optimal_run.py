@@ -1,0 +1,246 @@
+"""Plan an optimal run (paper, Alg. 2) for the three costs of Remark 4.12, and assemble its lasso.
+
+Terms. In the reachable product P (``product``) a run is a walk from an initial state. Its
+π-positions are its visits to S = S_π. Cut the run at its π-positions: the part before the first
+one is the *lead* (free: the time before the first π-position is not a gap), and every later piece
+is a *segment* ``s → … → t`` between consecutive π-positions, interior outside S. Every gap of
+the run is exactly one segment's weight, and each segment weighs at least ``d0(s, t)`` (at least
+``d1(s, t)`` if it meets F) — ``shortest_paths`` defines both. H_b is the S-graph of segments with
+``d0 ≤ b``; a *good cycle* of H_b is a cycle of H_b containing an edge (a, c) with ``d1(a, c) ≤ b``.
+
+**suffix** (C, eq. 2; Alg. 1 + 2). C of a lasso is the largest segment of its cycle. A cycle with
+C ≤ τ through F gives a good cycle of H_τ (replace every segment by a minimum one, the one
+meeting F by a minimum F-segment); conversely a good cycle of H_τ expands to a product cycle
+through F with C ≤ τ. So C* = min{τ : H_τ has a good cycle reachable from the initial states}
+(all of the reachable product is reachable). The prefix is then a shortest path (sum of weights)
+from the initial states to the nearest state of the cycle, as in Alg. 2 step 4.
+
+**run** (C′, eq. 5; Remark 4.12 (i)). Let Start = the S-states a run can *first* meet (reached from
+an initial state by a path whose interior avoids S; an initial state in S is its own first
+π-position). C′(r) = the largest segment of r after its lead; with a lasso this includes the
+segment straddling the prefix→cycle junction, because segments are cut at π-positions, not at
+the junction. Claim: min C′ = b* = min{b : some good cycle of H_b is reachable in H_b from Start}.
+(≥) Take any accepting run with C′ = b. Its S-visits s0 s1 s2 … start in Start, consecutive ones
+are joined by segments of weight ≤ b, so (s_i, s_{i+1}) ∈ H_b; infinitely many segments meet F
+(F recurs, and every F-visit lies in some segment, or on an S-state, i.e. on a segment's end),
+so some pair (a, c) with d1(a, c) ≤ b recurs, and after one occurrence c reaches a again in
+H_b: a good cycle of H_b reachable from s0. (≤) The lead to s0 (any path avoiding S inside),
+minimum segments along the H_b-path to the cycle, and the expanded good cycle make a lasso
+whose every gap is ≤ b. This makes the paper's sketch (bottleneck paths Cp(v0, s) from the
+initial states) exact: the bottleneck is over *segments*, the first piece up to Start is free,
+and the cycle may be entered at any of its states.
+
+**lex** (Remark 4.12 (ii)): minimize C′ among the runs with C = C*. A run has C = C* iff from some
+point on all its segments are ≤ C* and it meets F infinitely often, i.e. it ends in a good cycle
+of H_C* (the argument above with b = C* on the tail). Let Good = the S-states on a good cycle of
+H_C* (the SCCs of H_C* that contain a d1 ≤ C* edge). Then min C′ = min{b ≥ C* : Good is reachable
+in H_b from Start}: the lead-in's segments are ≤ b, the cycle's are ≤ C* ≤ b, and the same two
+inclusions as for **run** prove it. Both searches are monotone in b, so ``bottleneck`` binary
+searches b over the segment costs.
+
+Pruning. A Dijkstra with ``limit = L`` yields every segment of cost ≤ L exactly (longer ones
+may be missing). If the optimum found on those segments is ≤ L it is the true optimum (the true
+optimal plan uses only segments ≤ its value, all present); otherwise L grows ×4 until it covers
+every simple path. On road grids the optimum is local, so this avoids exploring the product from
+every S-state.
+
+Assembly: expand each S-edge into a concrete minimum segment by predecessors (the F-segment
+in layer 1), concatenate into the product cycle, add the prefix, and project to T. C and C′ are
+then recomputed from the system's exact weights on the returned run.
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from ..automata.buchi import Buchi
+from ..errors import Infeasible
+from ..ltl.syntax import Formula, evaluate
+from ..result import COST_MODES, Lasso
+from ..systems.ts import WeightedTS
+from .bottleneck import SCycle, min_bottleneck_cycle, min_lex_bottleneck, min_run_bottleneck
+from .product import Product, build_product
+from .shortest_paths import SegmentGraph, path_to, shortest_path_tree
+
+__all__ = ["solve", "run_costs"]
+
+_OPTIONS = {"initial_limit", "chunk_bytes"}
+
+
+def run_costs(system: WeightedTS, pi: Formula, prefix, suffix) -> tuple[Fraction, Fraction]:
+    """Return (C, C′) of the run ``prefix · suffix^ω`` by the definitions (eq. 2 and eq. 5).
+
+    Three copies of the suffix contain every distinct gap: the prefix's, the one across the
+    junction, the cycle's own and the one across the wrap-around. ``C`` is ``inf``-free: it raises
+    ``ValueError`` when π never holds on the suffix.
+    """
+    seq = list(prefix) + list(suffix) * 3
+    hits = [i for i, q in enumerate(seq) if evaluate(pi, system.labels[q])]
+    times = [Fraction(0)]
+    for u, v in zip(seq, seq[1:]):
+        w = system.weight(u, v)
+        if w is None:
+            raise ValueError(f"no edge {system.names[u]!r} -> {system.names[v]!r}")
+        times.append(times[-1] + w)
+    p, n = len(prefix), len(suffix)
+    gaps = [(i, times[j] - times[i]) for i, j in zip(hits, hits[1:])]
+    cycle = [g for i, g in gaps if p + n <= i < p + 2 * n]
+    if not cycle:
+        raise ValueError("π never holds on the suffix")
+    return max(cycle), max(g for i, g in gaps if i < p + 2 * n)
+
+
+def _has_fair_cycle(prod: Product) -> bool:
+    """Tell whether some cycle of the product passes both F and S (an SCC with both, not trivial)."""
+    n = prod.num_vertices
+    if n == 0:
+        return False
+    g = sp.csr_matrix((np.ones(prod.num_edges), prod.indices, prod.indptr), shape=(n, n))
+    k, comp = connected_components(g, directed=True, connection="strong")
+    src = prod.edge_sources()
+    inner = np.zeros(k, dtype=bool)
+    inner[comp[src][comp[src] == comp[prod.indices]]] = True  # an edge inside: nontrivial
+    has_f = np.bincount(comp, weights=prod.accepting, minlength=k) > 0
+    has_s = np.bincount(comp, weights=prod.pi, minlength=k) > 0
+    return bool((inner & has_f & has_s).any())
+
+
+def _first_pi(prod: Product, graph: SegmentGraph) -> tuple[np.ndarray, np.ndarray, list[list[int]]]:
+    """Return the S-indices a run can first meet, the time to get there, and the lead paths."""
+    init = prod.initial
+    if prod.pi[init].all():  # every initial state carries π (they share q0)
+        return graph.s_index[init], np.zeros(len(init)), [[int(v)] for v in init]
+    roots = 2 * init + prod.accepting[init].astype(np.int64)
+    dist, pred = shortest_path_tree(graph.matrix, roots)
+    both = np.minimum(dist[graph.sink0], dist[graph.sink1])
+    starts = np.flatnonzero(np.isfinite(both))
+    paths = []
+    for s in starts:
+        node = graph.sink0[s] if dist[graph.sink0[s]] <= dist[graph.sink1[s]] else graph.sink1[s]
+        paths.append([graph.vertex_of(x) for x in path_to(pred, int(node))])
+    return starts, both[starts], paths
+
+
+class _Expander:
+    """Expand S-edges into product segments, one Dijkstra per distinct source (cached)."""
+
+    def __init__(self, graph: SegmentGraph, limit: float):
+        self.graph, self.limit, self.trees = graph, limit, {}
+
+    def segment(self, a: int, b: int, through_f: bool) -> list[int]:
+        g = self.graph
+        if a not in self.trees:
+            self.trees[a] = shortest_path_tree(g.matrix, [int(g.source_node[a])], self.limit)
+        dist, pred = self.trees[a]
+        t0, t1 = int(g.sink0[b]), int(g.sink1[b])
+        target = t1 if through_f or dist[t1] < dist[t0] else t0
+        return [g.vertex_of(x) for x in path_to(pred, target)]
+
+    def walk(self, s_path, f_segment: int | None = None, closed: bool = False) -> list[int]:
+        """Return the product vertices of consecutive segments along ``s_path`` (last one excluded)."""
+        out: list[int] = []
+        hops = list(zip(s_path, s_path[1:]))
+        if closed:
+            hops.append((s_path[-1], s_path[0]))
+        for i, (a, b) in enumerate(hops):
+            out.extend(self.segment(a, b, i == f_segment)[:-1])
+        return out
+
+
+def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix", **options) -> Lasso:
+    """Return an optimal run of ``system`` accepted by ``automaton`` for the cost mode ``cost``.
+
+    ``cost``: ``"suffix"`` minimizes C, ``"run"`` minimizes C′, ``"lex"`` minimizes C′ among the
+    runs of minimum C. Options: ``initial_limit`` (first Dijkstra radius, in integer weight units),
+    ``chunk_bytes`` (memory for dense distance rows per batch). Raises ``Infeasible`` when no
+    reachable accepting cycle passes π.
+    """
+    if cost not in COST_MODES:
+        raise ValueError(f"cost must be one of {', '.join(COST_MODES)}, not {cost!r}")
+    unknown = set(options) - _OPTIONS
+    if unknown:
+        raise TypeError(f"unknown option(s) for the explicit engine: {', '.join(sorted(unknown))}")
+    seconds: dict[str, float] = {}
+    t = time.perf_counter()
+    prod = build_product(system, automaton, pi)
+    seconds["product"] = time.perf_counter() - t
+    if not _has_fair_cycle(prod):
+        raise Infeasible()
+
+    t = time.perf_counter()
+    graph = SegmentGraph(prod)
+    ints, scale = system.integer_weights
+    max_w = max(ints)
+    starts = start_cost = leads = None
+    if cost != "suffix":
+        starts, start_cost, leads = _first_pi(prod, graph)
+    limit = float(options.get("initial_limit", 16 * max_w))
+    rounds = 0
+    while True:
+        rounds += 1
+        lim = limit if limit < graph.bound else np.inf
+        seg = graph.segments(lim + 0.5, options.get("chunk_bytes", 1 << 28))
+        if cost == "suffix":
+            plan = min_bottleneck_cycle(seg, graph.ns)
+        elif cost == "run":
+            plan = min_run_bottleneck(seg, graph.ns, starts, start_cost)
+        else:
+            plan = min_lex_bottleneck(seg, graph.ns, starts, start_cost)
+        if (plan is not None and plan.value <= lim) or lim == np.inf:
+            break
+        limit *= 4
+    seconds["search"] = time.perf_counter() - t
+    if plan is None:
+        raise Infeasible()  # a fair cycle exists, so this means π-free leads only; kept for safety
+
+    t = time.perf_counter()
+    run = _assemble(prod, graph, plan, lim + 0.5, cost, starts, leads)
+    seconds["witness"] = time.perf_counter() - t
+    prefix_v, suffix_v = run
+    prefix = tuple(int(prod.system[v]) for v in prefix_v)
+    suffix = tuple(int(prod.system[v]) for v in suffix_v)
+    c, c_run = run_costs(system, pi, prefix, suffix)
+    if c_run < c or (cost == "suffix" and c != plan.value * scale) or (cost != "suffix" and c_run != plan.value * scale):
+        raise AssertionError(f"explicit engine: witness costs ({c}, {c_run}) disagree with the optimum {plan.value * scale}")
+    return Lasso(
+        prefix=prefix,
+        suffix=suffix,
+        cost=c,
+        cost_run=c_run,
+        product_states=prod.full_size,
+        reachable_states=prod.num_vertices,
+        buchi_path=tuple(int(prod.buchi[v]) for v in (*prefix_v, *suffix_v)),
+        stats={
+            "backend": "scipy",
+            "product_edges": prod.num_edges,
+            "pi_states": graph.ns,
+            "accepting_states": int(prod.accepting.sum()),
+            "segments": int(len(seg.c0)),
+            "limit_rounds": rounds,
+            "seconds": seconds,
+        },
+    )
+
+
+def _assemble(prod: Product, graph: SegmentGraph, plan: SCycle, limit: float, cost: str, starts, leads):
+    """Return (prefix, suffix) as product vertices for the S-graph ``plan``."""
+    ex = _Expander(graph, limit)
+    cycle = ex.walk(plan.cycle, plan.f_segment, closed=True)
+    if cost == "suffix":
+        dist, pred = shortest_path_tree(_plain(prod), prod.initial)
+        j = int(np.argmin(dist[cycle]))  # nearest cycle state, first on the cycle among equals
+        prefix = path_to(pred, cycle[j])[:-1]
+        return prefix, cycle[j:] + cycle[:j]
+    first = plan.lead[0]
+    lead = leads[int(np.flatnonzero(starts == first)[0])][:-1]
+    return lead + ex.walk(plan.lead), cycle
+
+
+def _plain(prod: Product) -> sp.csr_matrix:
+    n = prod.num_vertices
+    return sp.csr_matrix((prod.weights.astype(np.float64), prod.indices, prod.indptr), shape=(n, n))
