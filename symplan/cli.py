@@ -56,6 +56,59 @@ def progress(message: str) -> None:
 # ``_COMMANDS`` at the end of this section.
 
 
+# ---- translate (issue 2) --------------------------------------------------------------------
+def _add_translate(p: argparse.ArgumentParser) -> None:
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("-f", "--formula", help="the LTL formula (Spot's syntax, SPIN's spellings accepted)")
+    src.add_argument("-F", "--file", metavar="FILE", help="read the formula from FILE")
+    p.add_argument("--format", choices=("hoa", "spin", "dot", "json"), default="hoa",
+                   help="hoa: HOA v1 (default); spin: a SPIN never claim; dot: Graphviz; json: a JSON document")
+    p.add_argument("--json", action="store_true", help="same as --format json (errors as JSON too)")
+    p.add_argument("--stats", action="store_true", help='print only {"states": N, "transitions": M}')
+    p.add_argument("--max-states", type=int, default=5000, metavar="N",
+                   help="stop when an intermediate automaton exceeds N states (default 5000)")
+    p.add_argument("--no-simplify", action="store_true", help="skip the LTL rewrites before translating")
+
+
+def _run_translate(args, out: Output) -> int:
+    from .errors import FormatError
+    from .ltl.parse import parse
+    from .ltl.translate import translate
+
+    if args.max_states < 1:
+        raise UsageError(f"--max-states must be at least 1, not {args.max_states}")
+    text = args.formula
+    if args.file is not None:
+        try:
+            with open(args.file, encoding="utf-8") as handle:
+                text = handle.read().strip()
+        except (OSError, UnicodeDecodeError) as err:
+            raise FormatError(f"cannot read the formula: {err.strerror if isinstance(err, OSError) else err}",
+                              where=args.file) from None
+    formula = parse(text)
+    b = translate(formula, max_states=args.max_states, simplify=not args.no_simplify)
+    fmt = "json" if args.json else args.format
+    if args.stats:
+        out.write(numbers.dumps({"states": b.num_states, "transitions": b.num_transitions}))
+    elif fmt == "json":
+        from .automata.json_form import to_json_form
+
+        out.json(to_json_form(b))
+    elif fmt == "spin":
+        from .automata.neverclaim import to_never_claim
+
+        out.write(to_never_claim(b, comment=str(formula)))
+    elif fmt == "dot":
+        from .automata.dot import to_dot
+
+        out.write(to_dot(b))
+    else:
+        from .automata.hoa import to_hoa
+
+        out.write(to_hoa(b, name=str(formula)))
+    return 0
+
+
 # ---- plan (issue 3) -------------------------------------------------------------------------
 def _add_plan(p: argparse.ArgumentParser) -> None:
     from .result import COST_MODES
@@ -187,6 +240,7 @@ def _run_bench(args, out: Output) -> int:
 
 # ==== end of subcommands ====
 _COMMANDS: list[tuple[str, str, Callable, Callable]] = [
+    ("translate", "translate an LTL formula into a state-based Büchi automaton", _add_translate, _run_translate),
     ("plan", "plan an optimal run of a weighted transition system under an LTL mission", _add_plan, _run_plan),
     ("bench", "benchmark the engines on scaled road grids", _add_bench, _run_bench),
 ]
