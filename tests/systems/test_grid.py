@@ -111,3 +111,43 @@ def test_low_density_enlarges_the_period_so_both_kinds_of_lot_exist():
 def test_bad_grids_are_rejected_with_the_reason(kwargs, message):
     with pytest.raises(ModelError, match=message):
         grid_spec(**kwargs)
+
+
+# -- the structured symbolic form is the same system -------------------------------------------
+def _decode(layout, encoding, u, copies):
+    """Return the states (``copies == ("cur",)``) or edges (``("cur", "nxt")``) of the BDD ``u``."""
+    names = [b for c in copies for f in layout.system_fields for b in layout.field_bits(f.name, c)]
+    out = set()
+    for a in layout.bdd.pick_iter(u, care_vars=names):
+        idx = tuple(encoding.state_index(layout.system_values(layout.decode(a, c))) for c in copies)
+        out.add(idx if len(idx) > 1 else idx[0])
+    return out
+
+
+@pytest.mark.parametrize("heading_on_top", [True, False])
+@pytest.mark.parametrize("n,m,seed,density", [(2, 2, 0, "0.25"), (3, 2, 1, "0.25"), (5, 3, 2, "0.5"),
+                                              (4, 7, 3, "0.1"), (8, 8, 4, "0.25"), (9, 6, 5, "1")])
+def test_structured_encoding_has_the_explicit_states_edges_weights_and_labels(n, m, seed, density, heading_on_top):
+    import dd.cudd
+
+    from symplan.symbolic.grid_encoding import grid_encoding
+    from symplan.symbolic.layout import Layout
+
+    spec = grid_spec(n, m, seed=seed, density=density)
+    ts = explicit_system(spec)
+    enc = grid_encoding(spec, heading_on_top=heading_on_top)
+    layout = Layout(dd.cudd.BDD(), enc.fields, 0)
+    valid = enc.valid(layout)
+    valid_nxt = layout.bdd.let(layout.cur_to_nxt, valid)
+    assert _decode(layout, enc, valid, ("cur",)) == set(range(ts.num_states))
+    assert _decode(layout, enc, enc.initial(layout), ("cur",)) == {ts.initial}
+    edges = 0
+    for w, r in enc.relation(layout).items():
+        got = _decode(layout, enc, r & valid & valid_nxt, ("cur", "nxt"))
+        assert got == {(s, t) for s, t, v in ts.edges if v == w}, f"weight {w}, seed {seed}"
+        edges += len(got)
+    assert edges == ts.num_edges
+    for prop in enc.propositions:
+        want = {i for i, lab in enumerate(ts.labels) if prop in lab}
+        assert _decode(layout, enc, enc.label(layout, prop), ("cur",)) == want, prop
+    assert [enc.state_name(i) for i in range(ts.num_states)] == list(ts.names)

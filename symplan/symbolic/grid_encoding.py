@@ -1,0 +1,164 @@
+"""Encode a road grid for the symbolic engine from coordinate arithmetic: no state is enumerated.
+
+A state ``(x, y, h)`` of ``symplan.systems.grid`` is three bit vectors, and every part of the
+model is an arithmetic predicate over them, so the BDDs grow with the number of bits:
+
+- move east ``x' = x + 1 ∧ x' < n ∧ y' = y``, west ``x = x' + 1 ∧ y' = y``, north and south alike;
+- the arrival heading is the direction driven, ``h' = d``, and "no U-turn" is ``h ≠ d + 2 (mod 4)``:
+  one constant comparison per direction, so there is no modular arithmetic on ``h`` to get wrong;
+- road length: ``row_lengths[y] = w`` for horizontal roads, ``col_lengths[x] = w`` for vertical
+  ones — a table over one coordinate — giving one relation per distinct weight ``w``;
+- lots: ``x mod P = px ∧ y mod P = py ∧ h = ph`` (the low ``log2 P`` bits) per pattern slot;
+  ``fa``/``fb``: one intersection each.
+
+The spec is the value the explicit form (``symplan.systems.grid.explicit_system``) is built from;
+``tests/systems/test_grid.py`` decodes these relations and compares them edge by edge, per weight.
+
+**Where the heading bits sit.** The engine's ``Layout`` interleaves the fields by bit
+significance, aligned at the least significant bit, so a 2-bit heading field lands at the bottom
+of the order. The relation is a union over four directions, and with ``h'`` decided last its BDD
+must carry all four (and both length tables) at once: on 4096×4096 that is ~380k nodes per
+weight against ~24k with the heading on top (measured). So by default (``heading_on_top``) the
+heading rides as the most significant bit of the coordinate fields — ``x = (h0, x-bits)``,
+``y = (h1, y-bits)``, both padded to one width — which puts ``h`` at the top of the order
+without any change to the engine.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any, Mapping
+
+from ..systems.grid import FORBIDDEN_FROM, FORBIDDEN_TO, GATHER, UPLOAD, GridSpec
+from .encoding import SystemEncoding
+from .layout import Field, Layout, Vec, bits_for, from_sorted_keys
+
+__all__ = ["GridEncoding", "grid_encoding"]
+
+
+class GridEncoding(SystemEncoding):
+    """The grid of ``spec`` as a ``SystemEncoding`` (see the module docstring)."""
+
+    def __init__(self, spec: GridSpec, heading_on_top: bool = True):
+        self.spec = spec
+        self.heading_on_top = heading_on_top
+        if heading_on_top:
+            self._cw = max(bits_for(spec.n), bits_for(spec.m))  # coordinate bits, both fields
+            self._fields = (Field("x", self._cw + 1), Field("y", self._cw + 1))
+        else:
+            self._fields = (Field("h", 2), Field("x", bits_for(spec.n)), Field("y", bits_for(spec.m)))
+
+    # -- the interface ----------------------------------------------------------------------
+    @property
+    def fields(self) -> tuple[Field, ...]:
+        return self._fields
+
+    @property
+    def num_states(self) -> int:
+        return self.spec.num_states
+
+    @property
+    def weight_scale(self) -> Fraction:
+        return Fraction(1)
+
+    @property
+    def propositions(self) -> frozenset[str]:
+        return frozenset({GATHER, UPLOAD, FORBIDDEN_FROM, FORBIDDEN_TO})
+
+    def valid(self, layout: Layout):
+        x, y, _ = self._vecs(layout, "cur")
+        return x.lt_const(self.spec.n) & y.lt_const(self.spec.m)
+
+    def initial(self, layout: Layout):
+        x, y, h = self._vecs(layout, "cur")
+        x0, y0, h0 = self.spec.initial
+        return x.eq_const(x0) & y.eq_const(y0) & h.eq_const(h0)
+
+    def label(self, layout: Layout, prop: str):
+        spec, bdd = self.spec, layout.bdd
+        x, y, h = self._vecs(layout, "cur")
+        if prop in (FORBIDDEN_FROM, FORBIDDEN_TO):
+            cx, cy = spec.forbidden[0 if prop == FORBIDDEN_FROM else 1]
+            return x.eq_const(cx) & y.eq_const(cy)
+        low = spec.period.bit_length() - 1  # x mod P is the low log2(P) bits
+        u = bdd.false
+        for px, py, ph, p in spec.pattern:
+            if p == prop:
+                u |= _low_bits(x, low, px) & _low_bits(y, low, py) & h.eq_const(ph)
+        return u & self.valid(layout)
+
+    def relation(self, layout: Layout) -> dict[int, Any]:
+        spec, bdd = self.spec, layout.bdd
+        x, y, h = self._vecs(layout, "cur")
+        x1, y1, h1 = self._vecs(layout, "nxt")
+        same_x, same_y = x1.eq(x), y1.eq(y)
+        moves = {  # direction -> (x', y') from (x, y), and whether the road is horizontal
+            0: (_plus_one(x, x1) & x1.lt_const(spec.n) & same_y, True),
+            1: (_plus_one(y, y1) & y1.lt_const(spec.m) & same_x, False),
+            2: (_plus_one(x1, x) & same_y, True),
+            3: (_plus_one(y1, y) & same_x, False),
+        }
+        relations: dict[int, Any] = {}
+        for w in sorted(set(spec.row_lengths) | set(spec.col_lengths)):
+            rows_w = from_sorted_keys(bdd, y.bits, [k for k, v in enumerate(spec.row_lengths) if v == w])
+            cols_w = from_sorted_keys(bdd, x.bits, [k for k, v in enumerate(spec.col_lengths) if v == w])
+            u = bdd.false
+            for d, (move, horizontal) in moves.items():
+                u |= h1.eq_const(d) & ~h.eq_const((d + 2) % 4) & move & (rows_w if horizontal else cols_w)
+            relations[w] = u
+        return relations
+
+    def state_index(self, values: Mapping[str, int]) -> int:
+        x, y, h = self.coordinates(values)
+        return self.spec.index(x, y, h)
+
+    def state_name(self, index: int) -> str:
+        return self.spec.name(*self.spec.coords(index))
+
+    # -- the bit layout -----------------------------------------------------------------------
+    def coordinates(self, values: Mapping[str, int]) -> tuple[int, int, int]:
+        """Return ``(x, y, h)`` from the fields' values."""
+        if not self.heading_on_top:
+            return values["x"], values["y"], values["h"]
+        cw = self._cw
+        vx, vy = values["x"], values["y"]
+        mask = (1 << cw) - 1
+        return vx & mask, vy & mask, (vx >> cw) | ((vy >> cw) << 1)
+
+    def _vecs(self, layout: Layout, copy: str) -> tuple[Vec, Vec, Vec]:
+        """Return the x, y and h bit vectors of ``copy`` (``cur`` or ``nxt``)."""
+        if not self.heading_on_top:
+            return tuple(Vec(layout.bdd, layout.field_bits(f, copy)) for f in ("x", "y", "h"))
+        xb, yb = layout.field_bits("x", copy), layout.field_bits("y", copy)  # most significant first
+        return Vec(layout.bdd, xb[1:]), Vec(layout.bdd, yb[1:]), Vec(layout.bdd, (yb[0], xb[0]))
+
+
+def _plus_one(a: Vec, b: Vec):
+    """Return ``b == a + 1`` (false where ``a`` is all ones: no wrap-around); same widths.
+
+    For the lowest 0-bit k of a: bits below k are 1 in a and 0 in b, bit k is 0 in a and 1 in b,
+    and the bits above are equal.
+    """
+    bdd = a.bdd
+    ab, bb = a.bits[::-1], b.bits[::-1]  # least significant first
+    u, below = bdd.false, bdd.true
+    for k in range(len(ab)):
+        ak, bk = bdd.var(ab[k]), bdd.var(bb[k])
+        u |= below & ~ak & bk & Vec(bdd, a.bits[: len(ab) - 1 - k]).eq(Vec(bdd, b.bits[: len(bb) - 1 - k]))
+        below &= ak & ~bk
+    return u
+
+
+def _low_bits(v: Vec, low: int, value: int):
+    """Return ``v mod 2**low == value``, also when ``v`` has fewer than ``low`` bits."""
+    k = min(low, v.width)
+    if value >> k:
+        return v.bdd.false  # the grid is narrower than the period: this slot never occurs
+    if k == 0:
+        return v.bdd.true
+    return Vec(v.bdd, v.bits[-k:]).eq_const(value)
+
+
+def grid_encoding(spec: GridSpec, heading_on_top: bool = True) -> GridEncoding:
+    """Return the structured symbolic encoding of the grid ``spec``."""
+    return GridEncoding(spec, heading_on_top=heading_on_top)
