@@ -201,6 +201,11 @@ def _explain(text: str, tokens: list[Token], bad: Token) -> LTLSyntaxError:
     column = len(text.rstrip()) + 1 if at_end else bad.start_pos + 1
 
     def err(message: str, tok: Token | None = None) -> LTLSyntaxError:
+        follow = tokens[index + 1] if index + 1 < len(tokens) else None
+        if (not at_end and len(bad) == 1 and bad.isupper() and follow is not None
+                and follow.type == "NAME" and follow.start_pos == bad.end_pos):
+            # "Upload" reads as U pload: say how to name such a proposition.
+            message += f' (for a proposition named "{bad}{follow}", write it in double quotes)'
         return LTLSyntaxError(message, text, tok.start_pos + 1 if tok is not None else column)
 
     if prev is not None and prev.type in _BINARY:
