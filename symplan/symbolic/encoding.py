@@ -1,0 +1,183 @@
+"""Say what an encoded system gives the symbolic engine, and encode an explicit ``WeightedTS``.
+
+``SystemEncoding`` is the interface between a transition system and the engine. An encoding
+declares its state as named bit-vector *fields*; the engine builds a ``Layout`` holding them
+(plus its own Büchi and bookkeeping bits) and then asks the encoding for BDDs over that layout.
+An encoding never names BDD variables: it builds predicates from ``layout.cur(field)`` and
+``layout.nxt(field)`` (``Vec`` bit vectors: ``eq_const``, ``le_const``/``lt_const``/``ge_const``/
+``gt_const``/``in_range``, ``eq``, ``eq_plus(other, k, modulus=None)``), or from sorted index
+lists (``layout.set_from_indices``, ``layout.relation_from_pairs``). A structured system — a
+road grid with coordinates and a heading — thus encodes its moves as arithmetic predicates
+without enumerating states, and its BDDs grow with the number of bits, not of states.
+
+What an encoding provides (all BDDs over the ``layout`` it is given):
+
+    fields            tuple of ``Field(name, width)``: the bit vectors of one system state
+    num_states        the declared number of system states |Q| (``product_states`` = |Q|·|S|)
+    weight_scale      ``Fraction``: system weight = integer weight × scale
+    propositions      the propositions some state carries
+    valid(layout)     the codes that are states (default: all codes)
+    initial(layout)   the initial state(s), over ``cur`` bits
+    label(layout, p)  the states where proposition ``p`` holds, over ``cur`` bits (false if none)
+    relation(layout)  ``{w: R_w}``: for each distinct positive integer weight ``w`` the edges of
+                      that weight, over ``cur`` (source) and ``nxt`` (target) bits
+    state_index(values)  the system state index of a state given as ``{field: value}``
+    state_name(index)    a name for people
+
+Example — a ring of ``n`` states, one step of weight 1 from ``k`` to ``k + 1 mod n``, ``home``
+at 0, encoded arithmetically::
+
+    class Ring(SystemEncoding):
+        def __init__(self, n):
+            self.n = n
+        fields = property(lambda self: (Field("k", bits_for(self.n)),))
+        num_states = property(lambda self: self.n)
+        propositions = frozenset({"home"})
+        def valid(self, layout):
+            return layout.cur("k").lt_const(self.n)
+        def initial(self, layout):
+            return layout.cur("k").eq_const(0)
+        def label(self, layout, prop):
+            return layout.cur("k").eq_const(0) if prop == "home" else layout.bdd.false
+        def relation(self, layout):
+            k, k1 = layout.cur("k"), layout.nxt("k")
+            return {1: k1.eq_plus(k, 1, modulus=self.n)}
+        def state_index(self, values):
+            return values["k"]
+
+(``tests/symbolic/test_encoding.py`` holds it against its explicit form.)
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from fractions import Fraction
+from typing import Any, Callable, Mapping
+
+from ..errors import ModelError
+from ..ltl.syntax import And, Const, Equiv, Formula, Implies, Not, Or, Prop, Xor
+from ..systems.ts import WeightedTS
+from .layout import Field, Layout, bits_for
+
+__all__ = ["SystemEncoding", "ExplicitEncoding", "formula_bdd"]
+
+
+class SystemEncoding(ABC):
+    """A transition system as the symbolic engine reads it (see the module docstring)."""
+
+    @property
+    @abstractmethod
+    def fields(self) -> tuple[Field, ...]:
+        """Return the bit vectors of one state."""
+
+    @property
+    @abstractmethod
+    def num_states(self) -> int:
+        """Return |Q|, the declared number of states."""
+
+    @property
+    def weight_scale(self) -> Fraction:
+        """Return the factor turning the integer weights of ``relation`` into system weights."""
+        return Fraction(1)
+
+    @property
+    @abstractmethod
+    def propositions(self) -> frozenset[str]:
+        """Return the propositions some state carries."""
+
+    def valid(self, layout: Layout):
+        """Return the codes that are states (default: every code of the fields)."""
+        return layout.bdd.true
+
+    @abstractmethod
+    def initial(self, layout: Layout):
+        """Return the initial state(s) over ``cur`` bits."""
+
+    @abstractmethod
+    def label(self, layout: Layout, prop: str):
+        """Return the states labelled ``prop`` over ``cur`` bits (false when none is)."""
+
+    @abstractmethod
+    def relation(self, layout: Layout) -> Mapping[int, Any]:
+        """Return ``{weight: edges of that weight}`` over ``cur`` and ``nxt`` bits; weights are positive ints."""
+
+    @abstractmethod
+    def state_index(self, values: Mapping[str, int]) -> int:
+        """Return the system state index of the state with these field values."""
+
+    def state_name(self, index: int) -> str:
+        """Return a name of state ``index`` for people."""
+        return str(index)
+
+
+class ExplicitEncoding(SystemEncoding):
+    """Encode a ``WeightedTS`` by binary state index: one field ``q``, sets built from sorted lists."""
+
+    def __init__(self, ts: WeightedTS):
+        self.ts = ts
+        ints, self._scale = ts.integer_weights
+        self._by_weight: dict[int, list[tuple[int, int]]] = {}
+        for (src, dst, _), w in zip(ts.edges, ints):
+            self._by_weight.setdefault(w, []).append((src, dst))
+
+    @property
+    def fields(self) -> tuple[Field, ...]:
+        return (Field("q", bits_for(self.ts.num_states)),)
+
+    @property
+    def num_states(self) -> int:
+        return self.ts.num_states
+
+    @property
+    def weight_scale(self) -> Fraction:
+        return self._scale
+
+    @property
+    def propositions(self) -> frozenset[str]:
+        return self.ts.propositions
+
+    def valid(self, layout: Layout):
+        return layout.cur("q").lt_const(self.ts.num_states)
+
+    def initial(self, layout: Layout):
+        return layout.cur("q").eq_const(self.ts.initial)
+
+    def label(self, layout: Layout, prop: str):
+        return layout.set_from_indices("q", (i for i, l in enumerate(self.ts.labels) if prop in l))
+
+    def relation(self, layout: Layout) -> dict[int, Any]:
+        return {w: layout.relation_from_pairs("q", pairs) for w, pairs in sorted(self._by_weight.items())}
+
+    def state_index(self, values: Mapping[str, int]) -> int:
+        return values["q"]
+
+    def state_name(self, index: int) -> str:
+        return self.ts.names[index]
+
+
+def formula_bdd(bdd: Any, f: Formula, label: Callable[[str], Any]):
+    """Return the BDD of the propositional formula ``f``, each proposition replaced by ``label(name)``."""
+    if isinstance(f, Const):
+        return bdd.true if f.value else bdd.false
+    if isinstance(f, Prop):
+        return label(f.name)
+    if isinstance(f, Not):
+        return ~formula_bdd(bdd, f.arg, label)
+    if isinstance(f, And):
+        r = bdd.true
+        for a in f.args:
+            r &= formula_bdd(bdd, a, label)
+        return r
+    if isinstance(f, Or):
+        r = bdd.false
+        for a in f.args:
+            r |= formula_bdd(bdd, a, label)
+        return r
+    if isinstance(f, (Xor, Implies, Equiv)):
+        a, b = formula_bdd(bdd, f.left, label), formula_bdd(bdd, f.right, label)
+        if isinstance(f, Xor):
+            return a ^ b
+        if isinstance(f, Implies):
+            return ~a | b
+        return a.equiv(b)
+    raise ModelError(f"a propositional formula is required here, not the temporal {type(f).__name__}")

@@ -1,0 +1,105 @@
+"""The engine's fixpoints, one small function each, with the loop in plain sight.
+
+Graph arguments are duck-typed: anything with ``pre(u)`` (and ``post(u)``) and ``mgr`` — the
+product (one step of any weight) or a segment graph over S-states (one step = one segment).
+Every loop iteration is counted in ``mgr.counters.fixpoint_iterations``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+__all__ = ["reachable", "until", "fair_states", "first_visits", "fair_segment_states", "backward_rings"]
+
+
+def reachable(g: Any, init: Any):
+    """Return the states reachable from ``init`` (forward least fixpoint)."""
+    mgr = g.mgr
+    reach = frontier = init
+    while frontier != mgr.false:
+        mgr.counters.fixpoint_iterations += 1
+        frontier = g.post(frontier) & ~reach
+        reach |= frontier
+    mgr.observe(reach)
+    return reach
+
+
+def until(g: Any, stay: Any, target: Any):
+    """Return E[stay U target]: states with a path through ``stay`` into ``target``."""
+    mgr = g.mgr
+    y = target
+    while True:
+        mgr.counters.fixpoint_iterations += 1
+        y_new = y | (stay & g.pre(y))
+        if y_new == y:
+            return y
+        y = y_new
+
+
+def fair_states(g: Any, within: Any, conditions: Sequence[Any]):
+    """Return the states of ``within`` with a path inside ``within`` visiting each condition infinitely often.
+
+    Emerson–Lei: νZ. Z ∧ ⋀_A EX E[Z U (Z ∧ A)]. Over {F, S} it answers "is there any run at
+    all" before a threshold search starts, and every state of an accepting run lies in it.
+    """
+    mgr = g.mgr
+    z = within
+    while True:
+        mgr.counters.fixpoint_iterations += 1
+        z_new = z
+        for a in conditions:
+            z_new &= g.pre(until(g, z, z & a))
+        if z_new == z:
+            mgr.observe(z)
+            return z
+        z = z_new
+
+
+def first_visits(g: Any, init: Any, s: Any):
+    """Return the S-states that can be the first S-state of a run from ``init`` (E[¬S U S] forward)."""
+    mgr = g.mgr
+    before = init & ~s
+    frontier = before
+    while frontier != mgr.false:
+        mgr.counters.fixpoint_iterations += 1
+        frontier = g.post(frontier) & ~s & ~before
+        before |= frontier
+    return (init & s) | (g.post(before) & s)
+
+
+def fair_segment_states(g: Any, start: Any):
+    """Return νZ. μY. (PreF(Z) ∪ Pre(Y)) ∩ Z in the segment graph ``g``, from ``start`` ⊇ the answer.
+
+    The S-states from which an infinite sequence of segments (each allowed by ``g``) passes F
+    infinitely often. ``start`` is S, or a larger threshold's answer (warm start: the answer is
+    monotone in the threshold, and iterating from any superset of it ends at it).
+    """
+    mgr = g.mgr
+    z = start
+    while True:
+        mgr.counters.fixpoint_iterations += 1
+        y = g.pre_f(z) & z
+        while True:
+            mgr.counters.fixpoint_iterations += 1
+            y_new = y | (g.pre(y) & z)
+            if y_new == y:
+                break
+            y = y_new
+        if y == z:
+            mgr.observe(z)
+            return z
+        z = y
+
+
+def backward_rings(g: Any, target: Any, within: Any) -> list[Any]:
+    """Return the onion rings of μY. target ∪ (within ∧ Pre(Y)): ring k is first reached in k steps."""
+    mgr = g.mgr
+    rings = [target]
+    seen = target
+    while True:
+        mgr.counters.fixpoint_iterations += 1
+        ring = g.pre(rings[-1]) & within & ~seen
+        if ring == mgr.false:
+            return rings
+        rings.append(ring)
+        seen |= ring

@@ -1,0 +1,137 @@
+"""Create the BDD manager and wrap the few operations whose cost the engine counts.
+
+``dd.cudd`` when it imports (the pip wheel ships it), else ``dd.autoref`` (pure Python, about
+10–20× slower). Dynamic reordering is decided here, explicitly: ``dd.cudd`` turns it on at
+creation and ``dd.autoref`` does not, so leaving it to the backend would make timings
+incomparable. Off by default: the layout's interleaved order is already the good one and a fixed
+order keeps runs reproducible.
+
+The relational product ∃x. u ∧ v is CUDD's AndAbstract (``dd.cudd.and_exists``); autoref has
+none, so it is ``bdd.exist(x, u & v)`` there. Every image in the engine goes through
+``Manager.and_exists``, which also counts it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Iterator
+
+from ..errors import ResourceLimit
+
+__all__ = ["Manager", "BACKENDS", "resource_guard"]
+
+BACKENDS = ("cudd", "autoref")
+#: CUDD's memory ceiling unless the caller gives one: large problems fail cleanly instead of
+#: taking the whole (shared) machine.
+DEFAULT_MAX_MEMORY = 2 * 1024**3
+
+
+@dataclass
+class Counters:
+    """What the engine did, for ``Lasso.stats``."""
+
+    image_ops: int = 0
+    fixpoint_iterations: int = 0
+    probes: int = 0
+    largest_set_nodes: int = 0
+    seconds: dict[str, float] = field(default_factory=dict)
+
+
+class Manager:
+    """One BDD manager with its backend, reordering setting and counters."""
+
+    def __init__(self, backend: str | None = None, reordering: bool | None = None,
+                 max_memory: int | None = None):
+        if backend is None:
+            try:
+                module = importlib.import_module("dd.cudd")
+                backend = "cudd"
+            except ImportError:
+                module = importlib.import_module("dd.autoref")
+                backend = "autoref"
+        elif backend in BACKENDS:
+            try:
+                module = importlib.import_module(f"dd.{backend}")
+            except ImportError as e:
+                raise ResourceLimit(f"BDD backend {backend!r} is not available: {e}") from None
+        else:
+            raise ValueError(f"unknown BDD backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        self.backend = backend
+        self.reordering = bool(reordering)
+        if backend == "cudd":
+            self.bdd = module.BDD()
+            self.bdd.configure(reordering=self.reordering,
+                               max_memory=max_memory or DEFAULT_MAX_MEMORY)
+            self._and_exists = module.and_exists
+        else:
+            self.bdd = module.BDD()
+            self.bdd.configure(reordering=self.reordering)
+            self._and_exists = None
+        self.counters = Counters()
+
+    @property
+    def true(self):
+        return self.bdd.true
+
+    @property
+    def false(self):
+        return self.bdd.false
+
+    def and_exists(self, u: Any, v: Any, qvars: Iterable[str]):
+        """Return ∃ qvars. u ∧ v (one image operation)."""
+        self.counters.image_ops += 1
+        if self._and_exists is not None:
+            return self._and_exists(u, v, qvars)
+        return self.bdd.exist(qvars, u & v)
+
+    def exist(self, qvars: Iterable[str], u: Any):
+        """Return ∃ qvars. u."""
+        return self.bdd.exist(qvars, u)
+
+    def let(self, renaming: dict[str, str], u: Any):
+        """Return ``u`` with variables renamed (both sides of the map must be declared)."""
+        return self.bdd.let(renaming, u)
+
+    def count(self, u: Any, nvars: int) -> int:
+        """Return the number of assignments of ``nvars`` variables satisfying ``u``."""
+        if u == self.bdd.false:
+            return 0
+        return int(self.bdd.count(u, nvars=nvars))
+
+    def pick(self, u: Any, care_vars: Iterable[str]) -> dict[str, bool]:
+        """Return one satisfying assignment of ``u`` that fixes every variable of ``care_vars`` (and of its support)."""
+        care = set(care_vars) | self.bdd.support(u)
+        for a in self.bdd.pick_iter(u, care_vars=care):
+            return a
+        raise ValueError("pick from an empty set")
+
+    @staticmethod
+    def nodes(u: Any) -> int:
+        """Return the number of BDD nodes of ``u``."""
+        return len(u)
+
+    def observe(self, u: Any) -> None:
+        """Record ``u``'s node count if it is the largest set seen so far."""
+        n = len(u)
+        if n > self.counters.largest_set_nodes:
+            self.counters.largest_set_nodes = n
+
+
+def _is_memory_error(e: BaseException) -> bool:
+    # dd.cudd reports a NULL result of CUDD (its memory ceiling hit) as ValueError/RuntimeError.
+    return isinstance(e, MemoryError) or "NULL" in str(e)
+
+
+@contextlib.contextmanager
+def resource_guard(what: str) -> Iterator[None]:
+    """Turn the BDD manager's out-of-memory failures inside the block into ``ResourceLimit``."""
+    try:
+        yield
+    except (MemoryError, ValueError, RuntimeError) as e:
+        if _is_memory_error(e):
+            raise ResourceLimit(
+                f"{what}: the BDD manager ran out of memory (raise max_memory=..., or use the explicit engine)"
+            ) from None
+        raise

@@ -1,0 +1,89 @@
+"""Build the symbolic product P = T × B (paper, Def. 4.1) as one relation per integer weight.
+
+(q, s) → (q', s') iff q → q' in T and s –L(q)→ s' in B (the automaton reads the *source*
+label); initial states {q0} × S0; accepting Q × F; S_π = {(q, s) : π(L(q))}. Keeping one
+relation per distinct weight (a partitioned relation) lets cost-layered searches step by an
+exact weight; ``step`` is their union, for the unit-step fixpoints.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..automata.buchi import Buchi
+from ..ltl.syntax import Formula, is_propositional
+from ..errors import ModelError
+from .automaton import BuchiEncoding
+from .encoding import SystemEncoding, formula_bdd
+from .layout import Layout
+from .manager import Manager
+
+__all__ = ["Product"]
+
+
+class Product:
+    """The product's sets (over ``cur`` bits) and relations (over ``cur`` and ``nxt`` bits)."""
+
+    def __init__(self, mgr: Manager, layout: Layout, system: SystemEncoding, automaton: Buchi, pi: Formula):
+        if not is_propositional(pi):
+            raise ModelError(f"the optimizing proposition must be propositional, not {pi}")
+        self.mgr = mgr
+        self.layout = layout
+        self.system = system
+        bdd = mgr.bdd
+        labels: dict[str, Any] = {}
+
+        def label(prop: str):
+            u = labels.get(prop)
+            if u is None:
+                u = labels[prop] = system.label(layout, prop) if prop in system.propositions else bdd.false
+            return u
+
+        buchi = BuchiEncoding(automaton, layout, label)
+        valid = system.valid(layout) & buchi.valid
+        valid_nxt = mgr.let(layout.cur_to_nxt, valid)
+        frame = buchi.delta & valid & valid_nxt
+        parts = {}
+        for w, edges in sorted(system.relation(layout).items()):
+            if not isinstance(w, int) or w <= 0:
+                raise ModelError(f"the encoding's relation has weight {w!r}: weights must be positive integers")
+            r = edges & frame
+            if r != bdd.false:
+                parts[w] = r
+        #: ``{w: R_w}`` in increasing weight.
+        self.parts: dict[int, Any] = parts
+        self.weights = tuple(parts)
+        step = bdd.false
+        for r in parts.values():
+            step |= r
+        self.step = step
+        self.initial = system.initial(layout) & buchi.initial & valid
+        self.accepting = buchi.accepting & valid
+        self.pi = formula_bdd(bdd, pi, label) & valid
+        self.relation_nodes = len(step)
+        self.partition_nodes = sum(len(r) for r in parts.values())
+
+    # -- images ---------------------------------------------------------------------------
+    def post(self, x: Any, r: Any = None):
+        """Return the successors of ``x`` through ``r`` (default: any weight); other bits ride along."""
+        lay = self.layout
+        y = self.mgr.and_exists(x, self.step if r is None else r, lay.cur_vars)
+        return self.mgr.let(lay.nxt_to_cur, y)
+
+    def pre(self, x: Any, r: Any = None):
+        """Return the predecessors of ``x`` through ``r`` (default: any weight); other bits ride along."""
+        lay = self.layout
+        return self.mgr.and_exists(self.mgr.let(lay.cur_to_nxt, x), self.step if r is None else r, lay.nxt_vars)
+
+    def edge_weight(self, p: tuple[int, ...], q: tuple[int, ...]) -> int | None:
+        """Return the least integer weight of the product edge p → q (``None`` if there is none)."""
+        lay = self.layout
+        edge = lay.cube(p) & lay.cube(q, "nxt")
+        for w, r in self.parts.items():
+            if edge & r != self.mgr.false:
+                return w
+        return None
+
+    def contains(self, u: Any, p: tuple[int, ...]) -> bool:
+        """Tell whether the concrete state ``p`` is in the set ``u``."""
+        return self.layout.cube(p) & u != self.mgr.false

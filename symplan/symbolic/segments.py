@@ -1,0 +1,147 @@
+"""Minimum-cost segments between S-states, all sources at once (the ``pairs`` search of SYMBOLIC.md).
+
+A *segment* is a path from an S-state to the next S-state whose interior avoids S; its cost is
+its total weight, and it is *through F* when one of its states (endpoints included) is accepting.
+One forward bucketed (Dial) search over items (src, v, flag) — the segment's start riding along
+in the ``src`` bits, never imaged; ``flag`` = "F seen" — settles, cost layer by cost layer, the
+arrivals A_c(src, t, flag) at S-states t. Cost layers are popped in increasing order, each
+imaged once per distinct weight: the work is (cost layers) × (weights), whatever the number of
+states.
+
+Rules that are easy to get wrong (SYMBOLIC.md): S-states are arrivals and are not expanded;
+the seeds (s, s, F(s)) are expanded at cost 0 but not settled, so a segment may return to its own
+start; interior states stay inside ``region`` (the fair states: every state of an accepting run
+lies there); (v, 0) is dominated once (v, 1) is settled at no higher cost.
+
+``graph(i)`` is the segment graph of threshold ``costs[i]``: an S-state steps to every S-state it
+reaches by a segment of cost ≤ that threshold (through F, for ``pre_f``).
+"""
+
+from __future__ import annotations
+
+import bisect
+from typing import Any
+
+from .product import Product
+
+__all__ = ["PairTable", "SegmentGraph"]
+
+
+class SegmentGraph:
+    """The S-states and their segments of cost ≤ τ: ``pre``, ``pre_f`` (through F) and ``post``."""
+
+    def __init__(self, table: "PairTable", edges: Any, f_edges: Any, tau: int):
+        self.mgr = table.mgr
+        self.layout = table.layout
+        self.edges = edges  # E(src, cur)
+        self.f_edges = f_edges  # EF(src, cur)
+        self.tau = tau
+
+    def _pre(self, rel: Any, y: Any):
+        lay = self.layout
+        return self.mgr.let(lay.src_to_cur, self.mgr.and_exists(rel, y, lay.cur_vars))
+
+    def pre(self, y: Any):
+        """Return the S-states with a segment (≤ τ) into ``y``."""
+        return self._pre(self.edges, y)
+
+    def pre_f(self, y: Any):
+        """Return the S-states with a segment (≤ τ) through F into ``y``."""
+        return self._pre(self.f_edges, y)
+
+    def post(self, x: Any):
+        """Return the S-states a segment (≤ τ) from ``x`` reaches."""
+        lay = self.layout
+        return self.mgr.and_exists(self.mgr.let(lay.cur_to_src, x), self.edges, lay.src_vars)
+
+
+class PairTable:
+    """The incremental multi-source segment search; ``extend_to(c)`` settles every cost ≤ c."""
+
+    def __init__(self, product: Product, s: Any, region: Any):
+        self.product = product
+        self.mgr = mgr = product.mgr
+        self.layout = lay = product.layout
+        bdd = mgr.bdd
+        self.s = s
+        self.region = region
+        self.flag = bdd.var(lay.flag)
+        self.accepting = product.accepting
+        same = bdd.true
+        for a, b in zip(lay.src_vars, lay.cur_vars):
+            same &= bdd.var(a).equiv(bdd.var(b))
+        acc = self.accepting
+        self.seeds = s & same & ((acc & self.flag) | (~acc & ~self.flag))
+        self.settled = bdd.false
+        self._settled_f = bdd.false  # ∃flag. settled ∧ flag, for dominance
+        self.pending: dict[int, Any] = {}
+        #: cost -> items first settled at that cost (for backtracking segments).
+        self.layers: dict[int, Any] = {}
+        #: ascending costs at which some S-state is first reached from some source.
+        self.costs: list[int] = []
+        self.arrivals: list[Any] = []
+        self.cumulative: list[Any] = []
+        self.horizon = 0
+        self.layer_count = 0
+        self._expand(self.seeds, 0)
+
+    @property
+    def complete(self) -> bool:
+        """Tell whether every segment is known (nothing is pending)."""
+        return not self.pending
+
+    def _expand(self, items: Any, cost: int) -> None:
+        p, mgr = self.product, self.mgr
+        acc, flag = self.accepting, self.flag
+        for w, r in p.parts.items():
+            img = p.post(items, r) & self.region
+            if img == mgr.false:
+                continue
+            img = (img & ~acc) | (mgr.exist([self.layout.flag], img) & acc & flag)
+            c = cost + w
+            self.pending[c] = self.pending[c] | img if c in self.pending else img
+
+    def extend_to(self, bound: int) -> None:
+        """Settle every cost layer up to ``bound``."""
+        mgr = self.mgr
+        flagvar = [self.layout.flag]
+        while self.pending:
+            c = min(self.pending)
+            if c > bound:
+                break
+            mgr.counters.fixpoint_iterations += 1
+            self.layer_count += 1
+            new = self.pending.pop(c) & ~self.settled
+            settled_f = self._settled_f | mgr.exist(flagvar, new & self.flag)
+            new &= self.flag | ~settled_f
+            if new == mgr.false:
+                continue
+            self.settled |= new
+            self._settled_f = settled_f
+            self.layers[c] = new
+            arrived = new & self.s
+            if arrived != mgr.false:
+                self.costs.append(c)
+                self.arrivals.append(arrived)
+                prev = self.cumulative[-1] if self.cumulative else mgr.false
+                self.cumulative.append(prev | arrived)
+            inner = new & ~self.s
+            if inner != mgr.false:
+                self._expand(inner, c)
+        self.horizon = max(self.horizon, bound)
+
+    def index_at_most(self, tau: int) -> int:
+        """Return the index of the largest known arrival cost ≤ ``tau`` (−1 if none)."""
+        return bisect.bisect_right(self.costs, tau) - 1
+
+    def graph(self, i: int) -> SegmentGraph:
+        """Return the segment graph of threshold ``costs[i]``."""
+        mgr, fv = self.mgr, [self.layout.flag]
+        a = self.cumulative[i]
+        return SegmentGraph(self, mgr.exist(fv, a), mgr.exist(fv, a & self.flag), self.costs[i])
+
+    def observe(self) -> None:
+        """Record the size of the table's largest sets."""
+        self.mgr.observe(self.settled)
+        if self.cumulative:
+            self.mgr.observe(self.cumulative[-1])

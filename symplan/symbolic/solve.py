@@ -1,0 +1,229 @@
+"""Plan an optimal run symbolically: encode, reach, check fairness, search τ, extract the witness.
+
+    reach      Reach = μX. Init ∪ Post(X)
+    fair       Fair  = Emerson–Lei over {F, S} inside Reach; empty → ``Infeasible`` at once
+    threshold  the pair table of segments between S-states (S = π ∩ Fair), and the least τ
+               (exponential then binary search) for the cost mode:
+                 suffix  C:  a fair cycle of segments ≤ τ            (W(τ) ≠ ∅)
+                 run     C′: a first π-visit inside W(τ)              (the time before it is free)
+                 lex     C′ among the C-optimal runs: τ* for C, then the least b ≥ τ* such that a
+                         first π-visit reaches W(τ*) by segments ≤ b
+    witness    onion rings → S-cycle (first segment through F) → concrete segments → prefix
+
+C and C′ of the returned run are recomputed from its states and must equal the thresholds found.
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+from typing import Any
+
+from ..automata.buchi import Buchi
+from ..errors import Infeasible, ModelError
+from ..ltl.syntax import Formula
+from ..result import COST_MODES, Lasso
+from ..systems.ts import WeightedTS
+from .encoding import ExplicitEncoding, SystemEncoding
+from .fixpoints import backward_rings, fair_segment_states, fair_states, first_visits, reachable
+from .layout import Layout
+from .manager import Manager, resource_guard
+from .product import Product
+from .segments import PairTable, SegmentGraph
+from .threshold import least_threshold
+from .witness import State, cheapest_path, expand_segment, fair_cycle, lasso_costs, pick_state, segment_path
+
+__all__ = ["solve", "METHODS"]
+
+METHODS = ("pairs",)
+
+
+def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
+          backend: str | None = None, reordering: bool | None = None, method: str = "pairs",
+          max_memory: int | None = None) -> Lasso:
+    """Return an optimal run of ``system`` accepted by ``automaton`` for cost mode ``cost``.
+
+    Parameters
+    ----------
+    system : an explicit ``WeightedTS`` or any ``SystemEncoding`` (e.g. an arithmetic road grid).
+    automaton : the Büchi automaton of φ (state-based, guards over the system's propositions).
+    pi : the optimizing proposition, a propositional formula.
+    cost : ``suffix`` (C), ``run`` (C′) or ``lex`` (C′ among the C-optimal runs).
+    backend : ``"cudd"`` or ``"autoref"``; default ``dd.cudd`` when it imports.
+    reordering : dynamic variable reordering (default off; reported in ``stats``).
+    method : the decision procedure; ``"pairs"`` (SYMBOLIC.md).
+    max_memory : CUDD's memory ceiling in bytes (default 2 GiB); beyond it ``ResourceLimit``.
+
+    Raises ``Infeasible`` when no run satisfies the specification.
+    """
+    if cost not in COST_MODES:
+        raise ValueError(f"unknown cost mode {cost!r}; choose one of {', '.join(COST_MODES)}")
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if isinstance(system, WeightedTS):
+        encoding: SystemEncoding = ExplicitEncoding(system)
+    elif isinstance(system, SystemEncoding):
+        encoding = system
+    else:
+        raise ModelError(f"a WeightedTS or a SystemEncoding is required, not {type(system).__name__}")
+    if automaton.num_states == 0 or not automaton.initial:
+        raise Infeasible("no run of the system satisfies the specification (the automaton has no initial state)")
+    with resource_guard("symbolic engine"):
+        return _Solver(encoding, automaton, pi, cost, backend, reordering, max_memory).run()
+
+
+class _Solver:
+    """One planning problem's state across the phases (kept together for the statistics)."""
+
+    def __init__(self, encoding, automaton, pi, cost, backend, reordering, max_memory):
+        self.encoding, self.automaton, self.cost = encoding, automaton, cost
+        self.clock = time.perf_counter()
+        self.mgr = Manager(backend, reordering, max_memory)
+        self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states)
+        self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
+        self._lap("encode")
+
+    def _lap(self, phase: str) -> None:
+        now = time.perf_counter()
+        self.mgr.counters.seconds[phase] = now - self.clock
+        self.clock = now
+
+    def run(self) -> Lasso:
+        mgr, p = self.mgr, self.p
+        self.reach = reachable(p, p.initial)
+        self._lap("reach")
+        fair = fair_states(p, self.reach, [p.accepting, p.pi])
+        self._lap("fair")
+        if fair == mgr.false:
+            raise Infeasible()
+        s = p.pi & fair
+        table = PairTable(p, s, fair)
+        first = first_visits(p, p.initial, p.pi) & s
+        if self.cost == "suffix":
+            tau, g, w = least_threshold(table, lambda g, warm: _nonempty(mgr, fair_segment_states(g, s if warm is None else warm)))
+            self._lap("threshold")
+            prefix, suffix = self._suffix_witness(table, g, w)
+            want = (tau, None)
+        elif self.cost == "run":
+            def holds(g: SegmentGraph, warm: Any):
+                w = fair_segment_states(g, s if warm is None else warm)
+                return w if w & first != mgr.false else None
+
+            b, g, w = least_threshold(table, holds)
+            self._lap("threshold")
+            prefix, suffix = self._compose(table, [pick_state(p, first & w)], b, g, w)
+            want = (None, b)
+        else:
+            tau, g_star, w_star = least_threshold(table, lambda g, warm: _nonempty(mgr, fair_segment_states(g, s if warm is None else warm)))
+
+            def reaches(g: SegmentGraph, warm: Any):
+                rings = backward_rings(g, w_star, s)
+                hit = first & _union(mgr, rings)
+                return (rings, hit) if hit != mgr.false else None
+
+            b, g_b, (rings, hit) = least_threshold(table, reaches, lower=tau)
+            self._lap("threshold")
+            prefix, suffix = self._lex_witness(table, g_b, rings, hit, g_star, w_star)
+            want = (tau, b)
+        self._lap("witness")
+        c, c_run = lasso_costs(p, prefix, suffix)
+        if (want[0] is not None and c != want[0]) or (want[1] is not None and c_run != want[1]):
+            raise RuntimeError(f"internal error: the witness costs ({c}, {c_run}) differ from the thresholds {want}")
+        return self._lasso(prefix, suffix, c, c_run, table)
+
+    # -- witnesses ------------------------------------------------------------------------
+    def _suffix_witness(self, table: PairTable, g: SegmentGraph, w: Any) -> tuple[list[State], list[State]]:
+        p = self.p
+        cycle = self._concrete_cycle(table, g, fair_cycle(g, w, p))
+        path = cheapest_path(p, p.initial, _union(self.mgr, [p.layout.cube(x) for x in cycle]), self.mgr.true)
+        k = cycle.index(path[-1])
+        return path[:-1], cycle[k:] + cycle[:k]
+
+    def _lex_witness(self, table, g_b, rings, hit, g_star, w_star):
+        p, mgr, lay = self.p, self.mgr, self.layout
+        s1 = pick_state(p, hit)
+        k = next(i for i, r in enumerate(rings) if r & lay.cube(s1) != mgr.false)
+        lead = [s1]
+        for j in range(k - 1, -1, -1):
+            lead.append(pick_state(p, rings[j] & g_b.post(lay.cube(lead[-1]))))
+        return self._compose(table, lead, g_b.tau, g_star, w_star)
+
+    def _compose(self, table, lead, tau_lead, g, w):
+        """Return (prefix, suffix): free path to ``lead[0]``, ``lead`` segments, then a fair cycle of ``g``."""
+        p, mgr, lay = self.p, self.mgr, self.layout
+        start = lead[-1]
+        region = _forward(g, lay.cube(start), w)
+        s_cycle = fair_cycle(g, region, p)
+        s_path = segment_path(g, p, start, _union(mgr, [lay.cube(x) for x in s_cycle]), region)
+        cycle = self._concrete_cycle(table, g, s_cycle)
+        first = cheapest_path(p, p.initial, lay.cube(lead[0]), ~p.pi)
+        states = first[:-1]
+        for a, b in zip(lead, lead[1:]):
+            states += expand_segment(table, a, b, False, tau_lead)[:-1]
+        for a, b in zip(s_path, s_path[1:]):
+            states += expand_segment(table, a, b, False, g.tau)[:-1]
+        k = cycle.index(s_path[-1])
+        return states, cycle[k:] + cycle[:k]
+
+    def _concrete_cycle(self, table: PairTable, g: SegmentGraph, s_cycle: list[State]) -> list[State]:
+        """Expand the S-cycle (first segment through F) into its product states, closing edge left out."""
+        states: list[State] = []
+        n = len(s_cycle)
+        for i in range(n):
+            states += expand_segment(table, s_cycle[i], s_cycle[(i + 1) % n], i == 0, g.tau)[:-1]
+        return states
+
+    # -- result ---------------------------------------------------------------------------
+    def _lasso(self, prefix, suffix, c, c_run, table: PairTable) -> Lasso:
+        lay, enc, mgr = self.layout, self.encoding, self.mgr
+        index = [enc.state_index(lay.system_values(x)) for x in prefix + suffix]
+        buchi = tuple(lay.buchi_value(x) for x in prefix + suffix)
+        scale = Fraction(enc.weight_scale)
+        counters = mgr.counters
+        stats = {
+            "backend": mgr.backend,
+            "reordering": mgr.reordering,
+            "method": "pairs",
+            "relation_nodes": self.p.relation_nodes,
+            "partition_nodes": self.p.partition_nodes,
+            "weights": len(self.p.weights),
+            "state_bits": lay.state_bits,
+            "largest_set_nodes": counters.largest_set_nodes,
+            "probes": counters.probes,
+            "fixpoint_iterations": counters.fixpoint_iterations,
+            "image_ops": counters.image_ops,
+            "cost_layers": table.layer_count,
+            "segment_costs": len(table.costs),
+            "seconds": dict(counters.seconds),
+        }
+        return Lasso(
+            prefix=tuple(index[: len(prefix)]),
+            suffix=tuple(index[len(prefix):]),
+            cost=c * scale,
+            cost_run=c_run * scale,
+            product_states=enc.num_states * self.automaton.num_states,
+            reachable_states=mgr.count(self.reach, lay.state_bits),
+            buchi_path=buchi,
+            stats=stats,
+        )
+
+
+def _nonempty(mgr: Manager, u: Any) -> Any:
+    return u if u != mgr.false else None
+
+
+def _union(mgr: Manager, sets: list[Any]) -> Any:
+    r = mgr.false
+    for u in sets:
+        r |= u
+    return r
+
+
+def _forward(g: SegmentGraph, start: Any, within: Any) -> Any:
+    """Return the S-states reachable from ``start`` in ``g`` inside ``within``."""
+    seen = frontier = start
+    while frontier != g.mgr.false:
+        g.mgr.counters.fixpoint_iterations += 1
+        frontier = g.post(frontier) & within & ~seen
+        seen |= frontier
+    return seen

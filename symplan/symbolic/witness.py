@@ -1,0 +1,187 @@
+"""Extract a concrete optimal run from the fixpoints, explicitly, one state at a time.
+
+Onion rings as in NuSMV's fair-EG witness (Clarke, Grumberg, McMillan, Zhao, DAC'95), on the
+segment graph: pick a segment through F inside the final fixpoint, search forward from its end
+keeping rings; if its start is reached, backtrack a chain of segments closing the cycle; else
+shrink the region to the forward set of its end (which still holds a fair cycle) and retry.
+Each segment is then expanded into a concrete minimum-cost path by backtracking through the pair
+table's cost layers; the prefix comes from a cost-layered forward search over the product.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .product import Product
+from .segments import PairTable, SegmentGraph
+
+__all__ = ["pick_state", "fair_cycle", "segment_path", "expand_segment", "cheapest_path", "lasso_costs"]
+
+State = tuple[int, ...]
+
+
+def pick_state(p: Product, u: Any) -> State:
+    """Return one state of the non-empty set ``u`` (over ``cur`` bits)."""
+    return p.layout.decode(p.mgr.pick(u, p.layout.cur_vars))
+
+
+def fair_cycle(g: SegmentGraph, region: Any, p: Product) -> list[State]:
+    """Return S-states ``[u, v, …]`` forming a cycle of ``g`` inside ``region`` whose first segment is through F.
+
+    ``region`` must be closed under a fair path (every state has one staying inside it).
+    """
+    mgr, lay = p.mgr, p.layout
+    while True:
+        f_in = g.f_edges & mgr.let(lay.cur_to_src, region) & region
+        pick = mgr.pick(f_in, lay.src_vars + lay.cur_vars)
+        u, v = lay.decode(pick, "src"), lay.decode(pick, "cur")
+        u_set = lay.cube(u)
+        rings = [lay.cube(v)]
+        seen = rings[0]
+        while seen & u_set == mgr.false:
+            mgr.counters.fixpoint_iterations += 1
+            ring = g.post(rings[-1]) & region & ~seen
+            if ring == mgr.false:
+                break
+            rings.append(ring)
+            seen |= ring
+        if seen & u_set != mgr.false:
+            back = _backtrack(g, p, rings, u)  # v … u
+            return [u] + back[:-1]
+        region = seen
+
+
+def _backtrack(g: SegmentGraph, p: Product, rings: list[Any], last: State) -> list[State]:
+    """Return a chain ring 0 → … → ``last`` (``last`` in the last ring that meets it)."""
+    lay, mgr = p.layout, p.mgr
+    k = next(i for i, r in enumerate(rings) if r & lay.cube(last) != mgr.false)
+    chain = [last]
+    for j in range(k - 1, -1, -1):
+        chain.append(pick_state(p, rings[j] & g.pre(lay.cube(chain[-1]))))
+    return chain[::-1]
+
+
+def segment_path(g: SegmentGraph, p: Product, start: State, targets: Any, region: Any) -> list[State]:
+    """Return the fewest-segment S-path of ``g`` inside ``region`` from ``start`` into ``targets``."""
+    mgr, lay = p.mgr, p.layout
+    rings = [lay.cube(start)]
+    seen = rings[0]
+    while seen & targets == mgr.false:
+        mgr.counters.fixpoint_iterations += 1
+        ring = g.post(rings[-1]) & region & ~seen
+        if ring == mgr.false:
+            raise RuntimeError("internal error: the segment target is not reachable")
+        rings.append(ring)
+        seen |= ring
+    return _backtrack(g, p, rings, pick_state(p, rings[-1] & targets))
+
+
+def expand_segment(table: PairTable, a: State, b: State, through_f: bool, tau: int) -> list[State]:
+    """Return a minimum-cost concrete segment ``[a, …, b]`` (through F if asked) of cost ≤ ``tau``."""
+    p, mgr, lay = table.product, table.mgr, table.layout
+    pair = mgr.let(lay.cur_to_src, lay.cube(a)) & lay.cube(b)
+    want = pair & table.flag if through_f else pair
+    for cost, arrived in zip(table.costs, table.arrivals):
+        if cost > tau:
+            break
+        hit = arrived & want
+        if hit != mgr.false:
+            flag = mgr.pick(hit, [lay.flag])[lay.flag]
+            break
+    else:
+        raise RuntimeError(f"internal error: no segment of cost <= {tau} between the chosen S-states")
+    src = mgr.let(lay.cur_to_src, lay.cube(a))
+    path, state = [b], b
+    while cost > 0:
+        for w, r in p.parts.items():
+            c0 = cost - w
+            if c0 < 0:
+                continue
+            if c0 == 0:
+                pred = table.seeds & src
+            elif c0 in table.layers:
+                pred = table.layers[c0] & src & ~table.s
+            else:
+                continue
+            pred &= p.pre(lay.cube(state), r) & _flag_before(table, state, flag)
+            if pred != mgr.false:
+                pick = mgr.pick(pred, lay.cur_vars + (lay.flag,))
+                state, flag, cost = lay.decode(pick), pick[lay.flag], c0
+                path.append(state)
+                break
+        else:
+            raise RuntimeError("internal error: a segment does not backtrack")
+    return path[::-1]
+
+
+def _flag_before(table: PairTable, state: State, flag: bool) -> Any:
+    """Return the flag values a predecessor may have so that stepping into ``state`` yields ``flag``."""
+    if not flag:
+        return ~table.flag
+    if table.product.contains(table.accepting, state):
+        return table.mgr.true
+    return table.flag
+
+
+def cheapest_path(p: Product, sources: Any, targets: Any, expandable: Any) -> list[State]:
+    """Return a least-cost path from ``sources`` into ``targets``, stepping only out of ``expandable`` states.
+
+    A forward bucketed (Dial) search over the product's cost layers; the target may be a source.
+    """
+    mgr, lay = p.mgr, p.layout
+    settled = mgr.false
+    pending: dict[int, Any] = {0: sources}
+    layers: dict[int, Any] = {}
+    while pending:
+        c = min(pending)
+        mgr.counters.fixpoint_iterations += 1
+        new = pending.pop(c) & ~settled
+        if new == mgr.false:
+            continue
+        settled |= new
+        layers[c] = new
+        hit = new & targets
+        if hit != mgr.false:
+            break
+        grow = new & expandable
+        for w, r in p.parts.items():
+            img = p.post(grow, r) & ~settled
+            if img != mgr.false:
+                pending[c + w] = pending[c + w] | img if c + w in pending else img
+    else:
+        raise RuntimeError("internal error: the prefix target is not reachable")
+    state = pick_state(p, hit)
+    path = [state]
+    while c > 0:
+        for w, r in p.parts.items():
+            if c - w in layers:
+                pred = layers[c - w] & expandable & p.pre(lay.cube(state), r)
+                if pred != mgr.false:
+                    state, c = pick_state(p, pred), c - w
+                    path.append(state)
+                    break
+        else:
+            raise RuntimeError("internal error: the prefix does not backtrack")
+    return path[::-1]
+
+
+def lasso_costs(p: Product, prefix: list[State], suffix: list[State]) -> tuple[int, int]:
+    """Return (C, C′) of the product run ``prefix · suffix^ω`` in integer weight units.
+
+    Recomputed from the states themselves (edge weights and π), independently of how the
+    witness was built. Two copies of the suffix hold every gap of the infinite run.
+    """
+    run = prefix + suffix + suffix
+    times = [0]
+    for a, b in zip(run, run[1:] + [suffix[0]]):
+        w = p.edge_weight(a, b)
+        if w is None:
+            raise RuntimeError("internal error: the witness is not a path of the product")
+        times.append(times[-1] + w)
+    hits = [i for i, s in enumerate(run) if p.contains(p.pi, s)]
+    gaps = [(i, times[j] - times[i]) for i, j in zip(hits, hits[1:])]
+    first_cycle = len(prefix)
+    cycle_gaps = [g for i, g in gaps if first_cycle <= i < first_cycle + len(suffix)]
+    if not cycle_gaps:
+        raise RuntimeError("internal error: the witness cycle never visits pi")
+    return max(cycle_gaps), max(g for _, g in gaps)
