@@ -9,6 +9,7 @@ message naming the offending state or edge.
 from __future__ import annotations
 
 import warnings
+from decimal import Decimal
 from fractions import Fraction
 from typing import Any, Iterable
 
@@ -53,6 +54,7 @@ class SystemBuilder:
         self._pos: list[tuple[float, float] | None] = []
         self._edges: list[tuple[str, str, Fraction]] = []
         self._initial: str | None = None
+        self._weights: dict[tuple[type, Any], Fraction] = {}
 
     # -- collecting ------------------------------------------------------------------------
     def add_state(self, name: str, props: Iterable[str] = (), pos: Any = None) -> None:
@@ -80,12 +82,19 @@ class SystemBuilder:
 
         A float is read as the decimal it prints as (``0.1`` is 1/10).
         """
-        try:
-            w = to_fraction(weight)
-        except (ValueError, TypeError):
-            raise ModelError(f"{edge_name(src, dst)}: weight {weight!r} is not a number") from None
-        if w <= 0:
-            raise ModelError(f"{edge_name(src, dst)}: weight {_number_text(w)} is not positive")
+        # Systems reuse few distinct weights: read each once. (bool is excluded from the cache
+        # because True == 1 would find 1's entry.)
+        key = (type(weight), weight) if not isinstance(weight, bool) else None
+        w = self._weights.get(key) if key is not None else None
+        if w is None:
+            try:
+                w = to_fraction(weight)
+            except (ValueError, TypeError):
+                raise ModelError(f"{edge_name(src, dst)}: weight {weight!r} is not a number") from None
+            if w <= 0:
+                raise ModelError(f"{edge_name(src, dst)}: weight {_number_text(w)} is not positive")
+            if key is not None:
+                self._weights[key] = w
         self._edges.append((src, dst, w))
 
     def set_initial(self, name: str) -> None:
@@ -142,7 +151,18 @@ def _position(name: str, pos: Any) -> tuple[float, float]:
     """Return ``pos`` as ``(x, y)`` floats (positions are for pictures; exactness is not needed)."""
     try:
         x, y = pos
-        xy = (float(to_fraction(x)), float(to_fraction(y)))
+        xy = (_coordinate(x), _coordinate(y))
     except (TypeError, ValueError):
         raise ModelError(f"state {name!r}: pos {pos!r} is not two numbers [x, y]") from None
     return xy
+
+
+def _coordinate(value: Any) -> float:
+    if isinstance(value, bool):
+        raise TypeError("a boolean is not a coordinate")
+    if isinstance(value, (int, float, Decimal, Fraction)):
+        xy = float(value)
+        if xy != xy or xy in (float("inf"), float("-inf")):
+            raise ValueError("not a finite coordinate")
+        return xy
+    return float(to_fraction(value))

@@ -40,8 +40,10 @@ class _Object(dict):
 
     def __init__(self, pairs: list[tuple[str, Any]]):
         super().__init__(pairs)
+        self.duplicates: list[str] = []
+        if len(self) == len(pairs):
+            return
         seen: set[str] = set()
-        self.duplicates = []
         for key, _ in pairs:
             if key in seen and key not in self.duplicates:
                 self.duplicates.append(key)
@@ -177,18 +179,31 @@ def system_to_json(ts: WeightedTS) -> dict[str, Any]:
 
 def dumps_system(ts: WeightedTS) -> str:
     """Return ``ts`` as JSON text: exact numbers, one state or edge per line, same text for the same system."""
-    doc = system_to_json(ts)
 
-    def one(value: Any) -> str:
-        return numbers.dumps(value, ensure_ascii=False)
+    def text(value: Any) -> str:
+        return json.dumps(value, ensure_ascii=False)
 
-    lines = ["{", f'  "initial": {one(doc["initial"])},', '  "states": {']
-    items = [f"    {one(name)}: {one(spec)}" for name, spec in doc["states"].items()]
-    lines.append(",\n".join(items))
-    lines += ["  },", '  "edges": [']
-    lines.append(",\n".join(f"    {one(e)}" for e in doc["edges"]))
-    lines += ["  ]", "}"]
-    return "\n".join(lines) + "\n"
+    names = [text(n) for n in ts.names]
+    weights: dict[Any, str] = {}  # few distinct weights: spell each once
+    for _, _, w in ts.edges:
+        if w not in weights:
+            weights[w] = numbers.dumps(w)
+    states = []
+    for i, name in enumerate(names):
+        spec = f'{{"props": {text(sorted(ts.labels[i]))}'
+        if ts.pos is not None and ts.pos[i] is not None:
+            spec += f', "pos": {text(list(ts.pos[i]))}'
+        states.append(f"    {name}: {spec}}}")
+    edges = [
+        f'    {{"from": {names[s]}, "to": {names[d]}, "weight": {weights[w]}}}' for s, d, w in ts.edges
+    ]
+    return (
+        f'{{\n  "initial": {names[ts.initial]},\n  "states": {{\n'
+        + ",\n".join(states)
+        + '\n  },\n  "edges": [\n'
+        + ",\n".join(edges)
+        + "\n  ]\n}\n"
+    )
 
 
 def save_system(ts: WeightedTS, path: str | os.PathLike) -> None:
