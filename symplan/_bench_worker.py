@@ -19,9 +19,8 @@ from .errors import Infeasible, ResourceLimit
 
 #: Keys of an engine's ``Lasso.stats`` copied into the row, with the row field each feeds.
 _STAT_KEYS = {
-    "backend": "backend", "bdd_nodes": "bdd_nodes", "peak_nodes": "bdd_nodes",
-    "peak_bdd_nodes": "bdd_nodes", "tau_probes": "tau_probes", "probes": "tau_probes",
-    "reordering": "reordering",
+    "backend": "backend", "largest_set_nodes": "bdd_nodes", "relation_nodes": "relation_nodes",
+    "probes": "tau_probes", "reordering": "reordering", "image_ops": "image_ops",
 }
 
 
@@ -52,6 +51,8 @@ def _solve(request: dict[str, Any], system, automaton, pi):
     from .symbolic import solve
 
     kwargs = {k: request[k] for k in ("backend",) if request.get(k)}
+    if request.get("memory_mb"):  # CUDD's own ceiling below the process limit, to fail cleanly
+        kwargs["max_memory"] = int(request["memory_mb"]) * 1024 * 1024 * 3 // 4
     return solve(system, automaton, pi, cost, **kwargs)
 
 

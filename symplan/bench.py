@@ -32,11 +32,13 @@ ENGINES = ("symbolic", "explicit")
 
 #: Every row has these keys (``None`` where a run did not get that far); ``grid`` is N.
 ROW_FIELDS = (
-    "grid", "m", "mission", "engine", "status", "cost", "seconds", "cpu_seconds", "peak_rss_mb",
-    "system_states", "buchi_states", "product_states", "reachable_states", "backend", "bdd_nodes",
-    "tau_probes", "build_seconds", "translate_seconds", "solve_seconds", "agree", "message",
+    "grid", "m", "mission", "engine", "status", "cost", "cost_run", "seconds", "cpu_seconds",
+    "peak_rss_mb", "system_states", "buchi_states", "product_states", "reachable_states", "backend",
+    "bdd_nodes", "relation_nodes", "image_ops", "tau_probes", "reordering", "cycle_length", "build_seconds", "translate_seconds", "solve_seconds",
+    "process_seconds", "agree", "message",
 )
 
+_FLOAT_FIELDS = ("seconds", "cpu_seconds", "peak_rss_mb", "build_seconds", "translate_seconds", "solve_seconds")
 _POLL = 0.02  # seconds between checks on a running child
 
 
@@ -123,19 +125,22 @@ def run_one(run: BenchRun) -> dict[str, Any]:
         except ValueError:
             inside = None
     if inside is not None:
-        row.update({k: v for k, v in inside.items() if k in row or k == "cost_run"})
+        row.update({k: v for k, v in inside.items() if k in row})
         for key in ("cost", "cost_run"):
             if row.get(key) is not None:
                 row[key] = numbers.to_fraction(row[key])
+        for key in _FLOAT_FIELDS:  # JSON numbers come back as Decimal; measurements are floats
+            if row.get(key) is not None:
+                row[key] = round(float(row[key]), 4)
     else:
         row["status"], row["message"] = _classify_exit(status, timed_out, run)
         if row["status"] == "error" and errtext:
             row["message"] += ": " + errtext.splitlines()[-1][:300]
-        row["seconds"] = wall
+        row["seconds"] = round(wall, 4)
     # The child's whole-process CPU and peak RSS, measured from outside (also for killed runs).
-    row["cpu_seconds"] = usage.ru_utime + usage.ru_stime
+    row["cpu_seconds"] = round(usage.ru_utime + usage.ru_stime, 4)
     row["peak_rss_mb"] = round(usage.ru_maxrss / 1024, 1)
-    row["process_seconds"] = wall
+    row["process_seconds"] = round(wall, 4)
     return row
 
 
