@@ -176,3 +176,10 @@ def test_costs_are_printed_exactly(capsys, tmp_path, w1, w2, text):
     code, out, err = run(capsys, "plan", str(path), "-f", "true", "--pi", "u", "--engine", "explicit", "--json")
     assert code == 0
     assert text in out  # 0.1 + 0.2 is 0.3, and 2.54 + 1/3 has no finite decimal
+
+
+def test_default_engine_is_symbolic(capsys):
+    code, out, err = run(capsys, "plan", FIG2, "-f", MISSION, "--pi", "upload", "--json")
+    assert (code, err) == (0, "")
+    doc = json.loads(out)
+    assert doc["engine"] == "symbolic" and doc["verified"] is True and doc["cost"] == 7

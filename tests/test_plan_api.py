@@ -142,7 +142,7 @@ def test_needs_a_mission(engines):
         symplan.plan(FIG2, None, "upload", engine="explicit")
 
 
-# -- the real explicit engine, end to end (formula → translate → solve → verify) --------------------
+# -- the real engines, end to end (formula → translate → solve → verify) ----------------------------
 
 @pytest.mark.parametrize(
     "formula, pi, cost, cost_run",
@@ -158,10 +158,11 @@ def test_needs_a_mission(engines):
     ],
 )
 @pytest.mark.parametrize("mode", ["suffix", "run", "lex"])
-def test_fig2_optima_with_the_explicit_engine(formula, pi, cost, cost_run, mode):
-    result = symplan.plan(FIG2, formula, pi, engine="explicit", cost=mode)
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+def test_fig2_optima_with_the_real_engines(formula, pi, cost, cost_run, mode, engine):
+    result = symplan.plan(FIG2, formula, pi, engine=engine, cost=mode)
     assert (result.cost, result.cost_run) == (cost, cost_run)
-    assert result.verified is True and result.engine == "explicit"
+    assert result.verified is True and result.engine == engine
     assert result.product_states == FIG2.num_states * result.buchi_states
 
 
@@ -172,10 +173,22 @@ def test_gf_pi_already_in_the_formula_is_not_conjoined_twice():
     assert (with_it.cost, with_it.run) == (without.cost, without.run)
 
 
-def test_infeasible_with_the_explicit_engine():
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+def test_infeasible_with_the_real_engines(engine):
     # Recharging means uploading at q3, which the formula forbids.
     with pytest.raises(Infeasible):
-        symplan.plan(FIG2, "GF recharge & G !upload", "gather", engine="explicit")
+        symplan.plan(FIG2, "GF recharge & G !upload", "gather", engine=engine)
     # pi never holds on any state.
     with pytest.raises(Infeasible):
-        symplan.plan(FIG2, "GF gather", "gather & upload", engine="explicit")
+        symplan.plan(FIG2, "GF gather", "gather & upload", engine=engine)
+
+
+def test_default_engine_is_symbolic():
+    result = symplan.plan(FIG2, "GF gather", "upload")
+    assert result.engine == "symbolic" and result.backend in ("cudd", "autoref")
+
+
+def test_an_engine_without_solve_is_reported(monkeypatch):
+    monkeypatch.delattr(importlib.import_module("symplan.symbolic"), "solve")
+    with pytest.raises(symplan.SymplanError, match="the symbolic engine is not available"):
+        symplan.plan(FIG2, "GF gather", "upload")
