@@ -14,7 +14,8 @@ from symplan.errors import Infeasible, ModelError, UnknownPropositionError, Veri
 from symplan.ltl.syntax import TRUE, Not, Prop, evaluate
 from symplan.result import Lasso
 from symplan.systems import load_system
-from symplan.verify import lasso_costs
+from symplan.ltl.parse import parse
+from symplan.verify import lasso_costs, specification
 
 FIG2 = load_system(Path(__file__).resolve().parents[1] / "encodings" / "examples" / "fig2.json")
 KEYS = {"suffix": lambda c: (c[0],), "run": lambda c: (c[1],), "lex": lambda c: c}
@@ -192,3 +193,58 @@ def test_an_engine_without_solve_is_reported(monkeypatch):
     monkeypatch.delattr(importlib.import_module("symplan.symbolic"), "solve")
     with pytest.raises(symplan.SymplanError, match="the symbolic engine is not available"):
         symplan.plan(FIG2, "GF gather", "upload")
+
+
+# -- seeded cross-check: both engines, all cost modes, every answer verified --------------------------
+
+FORMULAS = ("true", "GF p", "GF q", "G(p -> X !p)", "FG q", "GF p & GF q", "G(q -> F p)", "p U q",
+            "XX p", "G !q", "!p W q", "G(p -> X(!p U q))", "F p & G(p -> X q)")
+PIS = ("p", "q", "p | q", "!q")
+
+
+def random_system(rng) -> symplan.WeightedTS:
+    """A random non-blocking system of 2–6 states over p and q, each carried by some state."""
+    from symplan.systems import SystemBuilder
+
+    n = rng.randint(2, 6)
+    labels = [{x for x in "pq" if rng.random() < 0.4} for _ in range(n)]
+    labels[rng.randrange(n)].add("p")
+    labels[rng.randrange(n)].add("q")
+    b = SystemBuilder()
+    for i in range(n):
+        b.add_state(f"s{i}", sorted(labels[i]))
+    for i in range(n):
+        for j in rng.sample(range(n), rng.randint(1, min(3, n))):
+            b.add_edge(f"s{i}", f"s{j}", Fraction(rng.randint(1, 6), rng.choice((1, 2))))
+    b.set_initial("s0")
+    return b.build()
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_engines_agree_and_verify_on_random_instances(seed):
+    import random
+
+    rng = random.Random(seed)
+    ts, formula, pi = random_system(rng), rng.choice(FORMULAS), rng.choice(PIS)
+    for mode in ("suffix", "run", "lex"):
+        answers = {}
+        for engine in ("explicit", "symbolic"):
+            try:
+                result = symplan.plan(ts, formula, pi, engine=engine, cost=mode)
+            except Infeasible:
+                answers[engine] = None
+            else:
+                assert result.verified is True
+                answers[engine] = (result.cost, result.cost_run)
+        # Equal optima; "run" optimizes C' alone, so C may differ there (and C' under "suffix").
+        key = KEYS[mode]
+        optima = {e: a if a is None else key(a) for e, a in answers.items()}
+        assert optima["explicit"] == optima["symbolic"], f"seed {seed}: {formula!r}, pi {pi!r}, {mode}"
+        # A lasso of at most 7 states found by brute force can only be as good or worse.
+        automaton = symplan.translate(specification(parse(formula), parse(pi)))
+        try:
+            brute = brute_force_solve(ts, automaton, parse(pi), cost=mode)
+        except Infeasible:
+            continue
+        assert answers["explicit"] is not None, f"seed {seed}: brute force found a run, the engines none"
+        assert key(answers["explicit"]) <= key((brute.cost, brute.cost_run)), f"seed {seed}"
