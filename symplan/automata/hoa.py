@@ -155,6 +155,7 @@ class _Reader:
         self.pos = 0
         self.ap: list[str] = []
         self.aliases: dict[str, Formula] = {}
+        self.acc_name = ""
 
     # -- token helpers
     def fail(self, message: str, tok: Token | None = None) -> FormatError:
@@ -277,6 +278,7 @@ class _Reader:
             raise self.fail(f"HOA version {version.text!r} is not supported (v1 is)", version)
         num_states: int | None = None
         starts: list[int] = []
+        start_lines: list[int] = []
         acc: _Acc | None = None
         num_sets = 0
         seen_ap = False
@@ -287,6 +289,7 @@ class _Reader:
                 num_states = self.integer("a number of states")
             elif name == "Start":
                 starts.append(self.state_conjunction("a state number"))
+                start_lines.append(head.line)
             elif name == "AP":
                 if seen_ap:
                     raise self.fail("AP: is given twice", head)
@@ -296,6 +299,8 @@ class _Reader:
                     self.ap.append(self.take().text)
                 if len(self.ap) != count:
                     raise self.fail(f"AP: announces {count} propositions but lists {len(self.ap)}", head)
+                if "" in self.ap:
+                    raise self.fail("AP: lists an empty proposition name", head)
                 if len(set(self.ap)) != len(self.ap):
                     raise self.fail("AP: lists a proposition twice", head)
             elif name == "Alias":
@@ -310,6 +315,15 @@ class _Reader:
             elif name == "Acceptance":
                 num_sets = self.integer("the number of acceptance sets")
                 acc = self.acceptance()
+                for a in (acc, *acc.args):
+                    if a.op in ("Inf", "Fin") and a.set >= num_sets:
+                        raise self.fail(f"acceptance set {a.set} is not declared "
+                                        f"(Acceptance: declares {num_sets})", head)
+            elif name == "acc-name":
+                words = []
+                while self.peek().kind in ("ident", "int"):
+                    words.append(self.take().text)
+                self.acc_name = " ".join(words)
             elif name in _KNOWN:  # informative headers: skip their values
                 while self.peek().kind not in ("header", "mark", "eof"):
                     self.take()
@@ -325,13 +339,15 @@ class _Reader:
         if body.text != "--BODY--":
             raise self.fail(f"expected '--BODY--', found {body.text!r}", body)
         accepting_edge = self._acceptance_test(acc, num_sets)
+        if num_states is not None:
+            for s, line in zip(starts, start_lines):
+                if s >= num_states:
+                    raise FormatError(f"initial state {s} is out of range (States: {num_states})",
+                                      where=f"{self.where}:{line}")
         return self._body(num_states, starts, num_sets, accepting_edge)
 
     def _acceptance_test(self, acc: _Acc, num_sets: int):
         """Return ``marks -> bool`` (is an edge with these marks accepting?) or reject ``acc``."""
-        for a in (acc, *acc.args):
-            if a.op in ("Inf", "Fin") and a.set >= num_sets:
-                raise self.fail(f"acceptance set {a.set} is not declared (Acceptance: declares {num_sets})")
         if acc.op == "t":
             return lambda marks: True
         if acc.op == "f":
@@ -340,7 +356,10 @@ class _Reader:
             return lambda marks: (acc.set in marks) != acc.negated
         if acc.op == "or" and all(a.op == "Inf" for a in acc.args):  # Büchi on a union of sets
             return lambda marks: any((a.set in marks) != a.negated for a in acc.args)
-        raise self.fail(f"acceptance '{acc}' ({_kind(acc)}) is not supported; symplan reads "
+        kind = _kind(acc)
+        if kind.startswith("a general") and self.acc_name:  # e.g. parity: say what the file calls it
+            kind = self.acc_name
+        raise self.fail(f"acceptance '{acc}' ({kind}) is not supported; symplan reads "
                         "Büchi acceptance only ('Inf(0)', state- or transition-based)")
 
     def _body(self, num_states, starts, num_sets, accepting_edge) -> Buchi:
@@ -359,7 +378,11 @@ class _Reader:
             while self.peek().kind in ("[", "int"):
                 line = self.peek().line
                 guard = self.label() if self.peek().kind == "[" else None
+                dst_tok = self.peek()
                 dst = self.state_conjunction("a destination state")
+                if num_states is not None and dst >= num_states:
+                    raise self.fail(f"state {s} has an edge to state {dst}, out of range "
+                                    f"(States: {num_states})", dst_tok)
                 edges.append((guard, dst, self.marks(num_sets), line))
             # State marks mean "every edge leaving this state carries them" (HOA v1 semantics).
             guarded = self._guards(state_label, edges, head)
@@ -377,13 +400,6 @@ class _Reader:
         if n is None:
             n = 1 + max([*declared, *starts, *(d for v in declared.values() for _g, d, _a in v[1])],
                         default=-1)
-        for s in starts:
-            if s >= n:
-                raise self.fail(f"initial state {s} is out of range (States: {n})", end)
-        for s, (_name, edges, _acc) in declared.items():
-            for _g, d, _a in edges:
-                if d >= n:
-                    raise self.fail(f"state {s} has an edge to state {d}, out of range (States: {n})", end)
         return _to_buchi(n, starts, declared, frozenset(self.ap))
 
     def _guards(self, state_label, edges, head) -> list[tuple[Formula, int, frozenset[int]]]:
@@ -427,16 +443,22 @@ def _to_buchi(n, starts, declared, ap) -> Buchi:
         return a and s in mixed and d not in accepting_here
 
     start = [(s, False) for s in dict.fromkeys(starts)]
-    seen = set(start)
-    stack = list(start)
-    while stack:
-        s, _b = stack.pop()
-        for _g, d, a in out[s]:
-            if (d, bit(s, d, a)) not in seen:
-                seen.add((d, bit(s, d, a)))
-                stack.append((d, bit(s, d, a)))
-    reached = {s for s, _b in seen}
-    seen |= {(s, False) for s in range(n) if s not in reached}  # keep unreachable states too
+    seen: set[tuple[int, bool]] = set()
+
+    def explore(roots: list[tuple[int, bool]]) -> None:
+        stack = [r for r in roots if r not in seen]
+        seen.update(stack)
+        while stack:
+            s, _b = stack.pop()
+            for _g, d, a in out[s]:
+                if (d, bit(s, d, a)) not in seen:
+                    seen.add((d, bit(s, d, a)))
+                    stack.append((d, bit(s, d, a)))
+
+    explore(start)
+    for s in range(n):  # keep unreachable states too, as the file has them
+        if (s, False) not in seen and (s, True) not in seen:
+            explore([(s, False)])
     pairs = sorted(seen)
     index = {p: i for i, p in enumerate(pairs)}
     names = _unique([base[s] + ("+acc" if b else "") for s, b in pairs])

@@ -160,6 +160,7 @@ class _Reader:
         self.pos = 0
         self.nodes: list[_Node] = [_Node("end", 0)]  # node 0: the closing brace
         self.label_at: dict[str, int] = {}
+        self.label_names: set[str] = set()
         self.top_level: list[int] = []
 
     def fail(self, message: str, tok: Token | None = None) -> FormatError:
@@ -226,7 +227,11 @@ class _Reader:
         """Read one statement; return its labels and a builder ``(cont, break_to) -> node``."""
         labels = []
         while self.peek().kind == "ident" and self.peek(1).kind == ":":
-            labels.append(self.take())
+            label = self.take()
+            if label.text in self.label_names:
+                raise self.fail(f"label {label.text!r} is defined twice", label)
+            self.label_names.add(label.text)
+            labels.append(label)
             self.take()
         tok = self.peek()
         line = tok.line
@@ -297,10 +302,7 @@ class _Reader:
             for labels, make in reversed(stmts):
                 entry = make(entry, break_to)
                 self.nodes[entry].labels[:0] = [t.text for t in labels]
-                for t in labels:
-                    if t.text in self.label_at:
-                        raise self.fail(f"label {t.text!r} is defined twice", t)
-                    self.label_at[t.text] = entry
+                self.label_at.update((t.text, entry) for t in labels)
                 if top and labels:
                     self.top_level.insert(0, entry)
             return entry
@@ -358,6 +360,9 @@ class _Reader:
         if n.kind == "end":
             return [(TRUE, 0)]
         if n.kind == "step":
+            if n.guard is None:
+                raise FormatError("'else' must open a ':: option' of 'if' or 'do'",
+                                  where=f"{self.where}:{n.line}")
             return [(n.guard, self.resolve(n.next))]
         if n.kind == "atomic":
             out, g = [], TRUE
