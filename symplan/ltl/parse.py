@@ -21,7 +21,11 @@ from .syntax import (
     StrongRelease, Until, WeakUntil, Xor, is_propositional,
 )
 
-__all__ = ["parse", "parse_propositional", "NAME_PATTERN", "KEYWORDS"]
+__all__ = ["parse", "parse_propositional", "NAME_PATTERN", "KEYWORDS", "MAX_DEPTH"]
+
+#: The deepest operator nesting accepted. Formula values hash and print recursively, so a
+#: deeper formula would fail later with a RecursionError; it is refused here, clearly.
+MAX_DEPTH = 400
 
 #: An unquoted proposition name (the grammar's NAME terminal); other names need double quotes.
 NAME_PATTERN = re.compile(r"[a-z_][a-zA-Z0-9_.]*")
@@ -126,13 +130,28 @@ def parse(text: str) -> Formula:
     tokens = _tokens(text)
     _check_tokens(text, tokens)
     try:
-        return _parser().parse(text)
+        f = _parser().parse(text)
     except UnexpectedToken as e:
         raise _explain(text, tokens, e.token) from None
     except UnexpectedInput as e:  # not expected after _tokens(), but never leak lark's errors
         raise LTLSyntaxError("cannot parse the formula", text, getattr(e, "column", 0) or 0) from None
     except LarkError as e:
         raise LTLSyntaxError(f"cannot parse the formula ({type(e).__name__})", text, 0) from None
+    depth = _depth(f)
+    if depth > MAX_DEPTH:
+        raise LTLSyntaxError(
+            f"formula nested {depth} operators deep; at most {MAX_DEPTH} are supported", text, 1)
+    return f
+
+
+def _depth(f: Formula) -> int:
+    """Return the nesting depth of ``f`` (an atom has depth 1), without recursion."""
+    deepest, stack = 0, [(f, 1)]
+    while stack:
+        g, d = stack.pop()
+        deepest = max(deepest, d)
+        stack.extend((k, d + 1) for k in g.children())
+    return deepest
 
 
 def parse_propositional(text: str, what: str = "--pi") -> Formula:

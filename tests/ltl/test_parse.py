@@ -8,7 +8,7 @@ import pytest
 
 from symplan.errors import LTLSyntaxError
 from symplan.ltl.lasso import holds_on_lasso
-from symplan.ltl.parse import parse, parse_propositional
+from symplan.ltl.parse import MAX_DEPTH, parse, parse_propositional
 from symplan.ltl.syntax import (
     FALSE, TRUE, And, Equiv, Finally, Globally, Implies, Next, Not, Or, Prop, Release,
     StrongRelease, Until, WeakUntil, Xor,
@@ -176,6 +176,15 @@ def test_garbage_never_leaks_lark_exceptions():
             parse(text)
         except LTLSyntaxError as e:
             assert 1 <= e.column <= len(text) + 1, f"text {text!r} (draw {i}, seed 7): {e}"
+
+
+def test_nesting_is_limited_with_a_clear_error():
+    assert str(parse("X" * (MAX_DEPTH - 1) + "a")) == "X" * (MAX_DEPTH - 1) + "a"
+    assert parse("(" * 1000 + "a" + ")" * 1000) == Prop("a")  # parentheses add no depth
+    with pytest.raises(LTLSyntaxError, match=f"nested {MAX_DEPTH + 1} operators deep"):
+        parse("!(" * MAX_DEPTH + "a" + ")" * MAX_DEPTH)
+    with pytest.raises(LTLSyntaxError, match="at most"):
+        parse(" U ".join(["a"] * (MAX_DEPTH + 1)))
 
 
 def test_parse_rejects_what_is_not_text():
