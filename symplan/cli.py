@@ -117,8 +117,7 @@ def _add_plan(p: argparse.ArgumentParser) -> None:
     p.add_argument("-f", "--formula", help="the LTL mission; G F pi is conjoined when it is absent")
     p.add_argument("--pi", required=True, help="the optimizing proposition, a propositional formula (e.g. 'u1 | u2')")
     p.add_argument("--automaton", metavar="FILE.hoa",
-                   help="the mission as a Büchi automaton (HOA v1) instead of --formula; with both, the "
-                        "automaton is planned on and the plan is also checked against the formula")
+                   help="the mission as a Büchi automaton (HOA v1) instead of --formula")
     p.add_argument("--engine", choices=("symbolic", "explicit"), default="symbolic", help="default symbolic")
     p.add_argument("--cost", choices=COST_MODES, default="suffix",
                    help="suffix: minimize C (eq. 2, default); run: C' (eq. 5); lex: C' among the runs minimizing C")
@@ -133,8 +132,8 @@ def _run_plan(args, out: Output) -> int:
     from .plan import plan as make_plan
     from .systems.json_io import load_system
 
-    if args.formula is None and args.automaton is None:
-        raise UsageError("give the mission with --formula (or --automaton FILE.hoa)")
+    if (args.formula is None) == (args.automaton is None):
+        raise UsageError("give the mission with either --formula or --automaton FILE.hoa")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -158,7 +157,8 @@ def _run_plan(args, out: Output) -> int:
     def num(x) -> str:
         return numbers.decimal_text(x) or f"{x.numerator}/{x.denominator}"
 
-    out.write(f"cost {num(result.cost)} (C: the longest time between successive pi-states, repeated forever)")
+    out.write(f"cost {num(result.cost)} (C: the longest time between successive states where {args.pi} holds, "
+              "in the repeated suffix)")
     out.write(f"cost_run {num(result.cost_run)} (C': the longest such time over the whole run)")
     out.write(f"prefix: {' '.join(result.prefix) or '(empty)'}")
     out.write(f"suffix: {' '.join(result.suffix)}  (repeated)")
@@ -238,11 +238,115 @@ def _run_bench(args, out: Output) -> int:
         return 1
     return 0
 
+# ---- cases (issue 5) ------------------------------------------------------------------------
+def _add_cases(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--engine", choices=("symbolic", "explicit"), default="symbolic", help="default symbolic")
+    p.add_argument("--missions", metavar="FILE", default=None,
+                   help="the missions file (default: encodings/missions.toml of this checkout)")
+    p.add_argument("--system", metavar="FILE", default=None,
+                   help="the system to plan on (default: the missions file's, encodings/testbed/ts.json)")
+    p.add_argument("--case", action="append", default=[], metavar="X",
+                   help="run only this case (repeatable; default all)")
+    p.add_argument("--json", action="store_true", help="print the rows as one JSON list")
+
+
+def _run_cases(args, out: Output) -> int:
+    from .cases import load_missions, run_cases
+
+    missions = load_missions(args.missions)
+
+    def on_row(r) -> None:
+        progress(f"case {r.case}: cost {numbers.decimal_text(r.cost) or r.cost} {r.unit}, "
+                 f"{r.buchi_states} Büchi states, {sum(r.seconds.values()):.2f} s")
+
+    rows = run_cases(missions, system=args.system, engine=args.engine, only=tuple(args.case), on_row=on_row)
+    if args.json:
+        out.json([r.to_json() for r in rows])
+        return 0
+    out.write(_cases_table(rows, missions))
+    return 0
+
+
+def _cases_table(rows, missions) -> str:
+    """Format the rows as Table 1, ours | the paper's, one line per case."""
+    from .cases import CAR_SPEED
+
+    def pair(ours: str, paper: str) -> str:
+        return f"{ours:>6} | {paper:<6}"
+
+    head = (f"{'case':<4}  {'Büchi states':^15}  {'product states':^15}  {'max dist. (m)':^15}  "
+            f"{'travel (min)':^15}  {'translate s':>11}  {'plan s':>7}")
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        p = r.paper
+        lines.append(
+            f"{r.case:<4}  {pair(str(r.buchi_states), str(p.buchi_states) if p else '-'):^15}  "
+            f"{pair(str(r.product_states), str(p.product_states) if p else '-'):^15}  "
+            f"{pair(f'{float(r.cost_m):.2f}', f'{float(p.length_m):.2f}' if p else '-'):^15}  "
+            f"{pair(f'{float(r.travel_min):.1f}', f'{float(p.time_min):.1f}' if p else '-'):^15}  "
+            f"{r.seconds.get('translate', 0.0):>11.3f}  {r.seconds.get('plan', 0.0):>7.3f}"
+        )
+    backend = f", backend {rows[0].backend}" if rows and rows[0].backend else ""
+    lines.append("")
+    lines.append(f"ours | paper. Engine {rows[0].engine if rows else '-'}{backend}; every plan verified. "
+                 f"System {rows[0].system if rows else missions.system} (lengths in {missions.unit}; "
+                 f"1 in = 0.0254 m).")
+    lines.append(f"Travel time at the car's speed {float(CAR_SPEED) * 100:.3f} cm/s (Table 1's lengths over "
+                 "its observed times). The paper's Büchi automata are LTL2BA's; its times ~1-8 s (2.8 GHz, 2011).")
+    return "\n".join(lines)
+
+
+# ---- road (issue 5) -------------------------------------------------------------------------
+def _add_road(p: argparse.ArgumentParser) -> None:
+    sub = p.add_subparsers(dest="road_action", metavar="ACTION", parser_class=_Parser)
+    c = sub.add_parser("compile", help="compile a road network (TOML) to a weighted transition system (JSON)",
+                       description="compile a road network (TOML) to a weighted transition system (JSON)")
+    c.add_argument("roads", metavar="ROADS.toml")
+    c.add_argument("-o", "--output", metavar="TS.json", default=None, help="write here (default: stdout)")
+    s = sub.add_parser("show", help="draw a road network (needs matplotlib)",
+                       description="draw a road network (needs matplotlib)")
+    s.add_argument("roads", metavar="ROADS.toml")
+    s.add_argument("-o", "--output", metavar="PNG", default=None,
+                   help="the picture file (default: ROADS.png beside the TOML file)")
+    s.add_argument("--names", action="store_true", help="label every state of the compiled system")
+
+
+def _run_road(args, out: Output) -> int:
+    from pathlib import Path
+
+    from .systems.json_io import dumps_system
+    from .systems.roads import compile_network, load_roads
+
+    if args.road_action is None:
+        raise UsageError("road needs an action: compile or show")
+    net = load_roads(args.roads)
+    if args.road_action == "compile":
+        ts = compile_network(net)
+        text = dumps_system(ts)
+        if args.output is None:
+            out.write(text)
+        else:
+            try:
+                Path(args.output).write_text(text, encoding="utf-8")
+            except OSError as err:
+                raise SymplanError(f"{args.output}: cannot write: {err.strerror or err}") from None
+            progress(f"{args.output}: {ts.num_states} states, {ts.num_edges} edges")
+        return 0
+    from .pictures.network import save_network_picture
+
+    target = args.output or str(Path(args.roads).with_suffix(".png"))
+    save_network_picture(net, target, state_names=args.names)
+    progress(f"{target}: {len(net.intersections)} intersections, {len(net.roads)} roads, "
+             f"{len(net.lots)} lots, {len(net.states)} states")
+    return 0
+
 # ==== end of subcommands ====
 _COMMANDS: list[tuple[str, str, Callable, Callable]] = [
     ("translate", "translate an LTL formula into a state-based Büchi automaton", _add_translate, _run_translate),
     ("plan", "plan an optimal run of a weighted transition system under an LTL mission", _add_plan, _run_plan),
     ("bench", "benchmark the engines on scaled road grids", _add_bench, _run_bench),
+    ("cases", "the paper's Table 1: missions A-G planned on the testbed, beside the paper's numbers", _add_cases, _run_cases),
+    ("road", "compile or draw a road network (TOML)", _add_road, _run_road),
 ]
 
 

@@ -63,8 +63,8 @@ def plan(
     formula : the mission ϕ (LTL text or a ``Formula``); ``G F pi`` is conjoined unless it is
         already a top-level conjunct (the paper's form (1)).
     pi : the optimizing proposition, a propositional formula over the system's propositions.
-    automaton : the mission as a Büchi automaton instead of a formula (then ``formula`` may be
-        ``None`` and nothing is conjoined). The engines still only return runs on which π holds
+    automaton : the mission as a Büchi automaton instead of a formula (``formula`` must then be
+        ``None``; nothing is conjoined). The engines still only return runs on which π holds
         infinitely often — any other run has infinite cost — so the automaton need not say GF π.
     engine : ``"symbolic"`` (BDDs) or ``"explicit"`` (the paper's Algorithms 1–2).
     cost : ``"suffix"`` minimizes C (eq. 2), ``"run"`` C′ (eq. 5), ``"lex"`` C′ among the
@@ -81,17 +81,15 @@ def plan(
         raise ModelError("plan needs the optimizing proposition pi")
     if cost not in COST_MODES:
         raise ModelError(f"unknown cost mode {cost!r}; choose one of {', '.join(COST_MODES)}")
+    if (formula is None) == (automaton is None):
+        raise ModelError("plan needs the mission as either a formula or an automaton")
     solve = _solver(engine)
     seconds: dict[str, float] = {}
-
-    if formula is None and automaton is None:
-        raise ModelError("plan needs a formula or an automaton")
-    given_automaton = automaton
 
     start = time.perf_counter()
     mission, pi = _as_formulas(formula, pi)
     _check_propositions(system, props(pi) | (props(mission) if mission is not None else frozenset()))
-    if automaton is None:
+    if mission is not None:
         from .ltl.translate import translate
 
         automaton = translate(specification(mission, pi), max_states=max_states)
@@ -122,9 +120,9 @@ def plan(
     if not verify:
         return result
     start = time.perf_counter()
-    # Against the formula itself (by lasso semantics, independent of the translation), and
-    # against the automaton when the user gave one.
-    reasons = check(system, mission, pi, result, automaton=given_automaton)
+    # A formula is checked by lasso semantics (independent of its translation); a user's
+    # automaton by its own acceptance.
+    reasons = check(system, mission, pi, result, automaton=automaton if mission is None else None)
     seconds["verify"] = time.perf_counter() - start
     if reasons:
         raise VerificationError(

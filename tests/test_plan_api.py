@@ -138,9 +138,11 @@ def test_pi_must_be_propositional(engines):
         symplan.plan(FIG2, "GF gather", "F upload", engine="explicit")
 
 
-def test_needs_a_mission(engines):
-    with pytest.raises(ModelError, match="needs a formula or an automaton"):
+def test_needs_the_mission_as_formula_or_automaton(engines):
+    with pytest.raises(ModelError, match="needs the mission as either a formula or an automaton"):
         symplan.plan(FIG2, None, "upload", engine="explicit")
+    with pytest.raises(ModelError, match="needs the mission as either a formula or an automaton"):
+        symplan.plan(FIG2, "GF gather", "upload", automaton=gf_automaton("gather"), engine="explicit")
 
 
 # -- the real engines, end to end (formula → translate → solve → verify) ----------------------------
