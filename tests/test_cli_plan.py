@@ -184,3 +184,13 @@ def test_default_engine_is_symbolic(capsys):
     assert (code, err) == (0, "")
     doc = json.loads(out)
     assert doc["engine"] == "symbolic" and doc["verified"] is True and doc["cost"] == 7
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+def test_automaton_file_with_the_real_engines(capsys, tmp_path, engine):
+    hoa = tmp_path / "gf_recharge.hoa"
+    hoa.write_text(GF_RECHARGE_HOA)
+    code, out, err = run(capsys, "plan", FIG2, "--automaton", str(hoa), "--pi", "upload", "--engine", engine, "--json")
+    assert (code, err) == (0, "")
+    doc = json.loads(out)
+    assert (doc["cost"], doc["verified"], doc["buchi_states"]) == (7, True, 2)
