@@ -481,7 +481,10 @@ def _unique(names: list[str]) -> list[str]:
 
 def read_hoa(text: str, where: str = "<hoa>") -> Buchi:
     """Read one automaton in HOA v1 text; raise ``FormatError`` naming ``where:line`` on bad input."""
-    return _Reader(text, where).read()
+    try:
+        return _Reader(text, where).read()
+    except RecursionError:  # thousands of nested parentheses or negations
+        raise FormatError("expression nested too deeply", where=where) from None
 
 
 def load_hoa(path: str | Path) -> Buchi:

@@ -437,7 +437,10 @@ def _unique(names: list[str]) -> list[str]:
 
 def read_never_claim(text: str, where: str = "<never claim>") -> Buchi:
     """Read a SPIN never claim; raise ``FormatError`` naming ``where:line`` on bad input."""
-    return _Reader(text, where).read()
+    try:
+        return _Reader(text, where).read()
+    except RecursionError:  # thousands of nested parentheses or negations
+        raise FormatError("expression nested too deeply", where=where) from None
 
 
 def load_never_claim(path: str | Path) -> Buchi:

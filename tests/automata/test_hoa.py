@@ -235,3 +235,20 @@ def test_damaged_samples_raise_format_errors_and_nothing_else(name):
             read_hoa(damaged)
         except FormatError as err:
             assert "\n" not in str(err), repr(damaged)
+
+
+def test_deeply_nested_labels_are_a_format_error():
+    text = HEAD + "State: 0\n[" + "!" * 5000 + "0] 1\n--END--\n"
+    with pytest.raises(FormatError, match="nested too deeply"):
+        read_hoa(text)
+
+
+@pytest.mark.parametrize("formula", ["G F a & F b", "a U (b R c)", "G (a -> X (b | c))", "F G a | G F b"])
+def test_translator_automata_survive_the_round_trip(formula):
+    from symplan.ltl.translate import translate
+
+    aut = translate(formula)
+    back = read_hoa(to_hoa(aut, name=formula))
+    assert (back.names, back.initial, back.accepting, back.ap) == (aut.names, aut.initial, aut.accepting, aut.ap)
+    assert all((s, d) == (s2, d2) and same_guard(g, g2, aut.ap)
+               for (s, g, d), (s2, g2, d2) in zip(by_source(aut.edges), back.edges, strict=True))

@@ -245,3 +245,18 @@ def test_damaged_samples_raise_format_errors_and_nothing_else(name):
             read_never_claim(damaged)
         except FormatError as err:
             assert "\n" not in str(err), repr(damaged)
+
+
+def test_deeply_nested_guards_are_a_format_error():
+    with pytest.raises(FormatError, match="nested too deeply"):
+        read_never_claim("never {\n\t" + "(" * 5000 + "a" + ")" * 5000 + "\n}")
+
+
+@pytest.mark.parametrize("formula", ["G F a & F b", "a U (b R c)", "G (a -> X (b | c))", "F G a | G F b"])
+def test_translator_automata_survive_the_round_trip(formula):
+    from symplan.ltl.translate import translate
+
+    aut = translate(formula)
+    back = read_never_claim(to_never_claim(aut, comment=formula))
+    assert back.num_states == aut.num_states
+    assert same_language_on(aut, back, random_lassos(random.Random(formula), sorted(aut.ap), 150)) == []
