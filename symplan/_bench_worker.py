@@ -34,7 +34,7 @@ def _build(request: dict[str, Any]):
     from .systems.grid import explicit_system, grid_spec
 
     spec = grid_spec(request["grid"], request.get("m"), seed=request.get("seed", 0),
-                     density=request.get("density", "0.25"))
+                     density=request.get("density", "0.25"), length_period=request.get("length_period", 8) or None)
     if request["engine"] == "explicit":
         return spec, explicit_system(spec)
     from .symbolic.grid_encoding import grid_encoding

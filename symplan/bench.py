@@ -32,7 +32,7 @@ ENGINES = ("symbolic", "explicit")
 
 #: Every row has these keys (``None`` where a run did not get that far); ``grid`` is N.
 ROW_FIELDS = (
-    "grid", "m", "mission", "engine", "status", "cost", "cost_run", "seconds", "cpu_seconds",
+    "grid", "m", "mission", "engine", "density", "length_period", "status", "cost", "cost_run", "seconds", "cpu_seconds",
     "peak_rss_mb", "system_states", "buchi_states", "product_states", "reachable_states", "backend",
     "bdd_nodes", "relation_nodes", "image_ops", "tau_probes", "reordering", "cycle_length", "build_seconds", "translate_seconds", "solve_seconds",
     "process_seconds", "agree", "message",
@@ -52,6 +52,7 @@ class BenchRun:
     m: int | None = None
     seed: int = 0
     density: str = "0.25"
+    length_period: int = 8  # 0: every row and column length drawn independently
     timeout: float = 300.0
     memory_mb: int | None = None
     backend: str | None = None
@@ -61,7 +62,7 @@ class BenchRun:
 
 
 def validate(grids: Iterable, mission: str, engines: Iterable[str], density, timeout: float | None = None,
-             memory_mb: int | None = None) -> None:
+             memory_mb: int | None = None, length_period: int = 8) -> None:
     """Raise ``ModelError`` for anything a benchmark cannot run (before any run starts)."""
     from .grid_missions import mission as find_mission
     from .systems.grid import grid_spec
@@ -71,7 +72,7 @@ def validate(grids: Iterable, mission: str, engines: Iterable[str], density, tim
         if e not in ENGINES:
             raise ModelError(f"unknown engine {e!r}; the engines are {', '.join(ENGINES)}")
     for n in grids:
-        grid_spec(n, density=density, period=4)  # sizes and density, without drawing a big grid
+        grid_spec(n, density=density, period=4, length_period=length_period or None)  # checks only
     if timeout is not None and not timeout > 0:
         raise ModelError(f"timeout {timeout} must be positive (seconds)")
     if memory_mb is not None and memory_mb < 64:
@@ -95,23 +96,30 @@ def _classify_exit(status: int, timed_out: bool, run: BenchRun) -> tuple[str, st
 def run_one(run: BenchRun) -> dict[str, Any]:
     """Run ``run`` in a child process under its time limit; return its row (never raises for the run's failures)."""
     row: dict[str, Any] = dict.fromkeys(ROW_FIELDS)
-    row.update(grid=run.grid, m=run.m or run.grid, mission=run.mission, engine=run.engine)
+    row.update(grid=run.grid, m=run.m or run.grid, mission=run.mission, engine=run.engine,
+               density=run.density, length_period=run.length_period)
     cmd = [sys.executable, "-m", "symplan._bench_worker", json.dumps(run.request())]
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         start = time.perf_counter()
         proc = subprocess.Popen(cmd, stdout=out, stderr=err, stdin=subprocess.DEVNULL, start_new_session=True)
         deadline = start + run.timeout
         timed_out = False
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if time.perf_counter() >= deadline:
-                timed_out = True
-                os.killpg(proc.pid, signal.SIGKILL)
-                pid, status, usage = os.wait4(proc.pid, 0)
-                break
-            time.sleep(_POLL)
+        try:
+            while True:
+                pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+                if pid:
+                    break
+                if time.perf_counter() >= deadline:
+                    timed_out = True
+                    os.killpg(proc.pid, signal.SIGKILL)
+                    pid, status, usage = os.wait4(proc.pid, 0)
+                    break
+                time.sleep(_POLL)
+        except BaseException:  # interrupted: never leave the child running on its own
+            os.killpg(proc.pid, signal.SIGKILL)
+            os.wait4(proc.pid, 0)
+            proc.returncode = -signal.SIGKILL
+            raise
         wall = time.perf_counter() - start
         proc.returncode = os.waitstatus_to_exitcode(status)  # reaped by wait4, so tell Popen
         out.seek(0)
@@ -159,7 +167,7 @@ def check_agreement(rows: list[dict[str, Any]]) -> None:
 
 
 def run_all(grids: Iterable[int], mission: str, engines: Iterable[str], *, seed: int = 0,
-            density: str = "0.25", timeout: float = 300.0, memory_mb: int | None = None,
+            density: str = "0.25", length_period: int = 8, timeout: float = 300.0, memory_mb: int | None = None,
             backend: str | None = None, on_start: Callable[[BenchRun], None] | None = None,
             on_row: Callable[[dict[str, Any]], None] | None = None) -> list[dict[str, Any]]:
     """Run every (grid, engine) pair, smallest grid first; return the rows with ``agree`` filled in.
@@ -169,19 +177,21 @@ def run_all(grids: Iterable[int], mission: str, engines: Iterable[str], *, seed:
     the limits do not).
     """
     grids, engines = list(grids), list(engines)
-    validate(grids, mission, engines, density, timeout, memory_mb)
+    validate(grids, mission, engines, density, timeout, memory_mb, length_period)
     rows: list[dict[str, Any]] = []
     gave_up: dict[str, dict[str, Any]] = {}
     for n in sorted(grids):
         for engine in engines:
             run = BenchRun(grid=n, mission=mission, engine=engine, seed=seed, density=str(density),
+                           length_period=length_period,
                            timeout=timeout, memory_mb=memory_mb, backend=backend if engine == "symbolic" else None)
             if on_start:
                 on_start(run)
             if engine in gave_up:
                 prior = gave_up[engine]
                 row = dict.fromkeys(ROW_FIELDS)
-                row.update(grid=n, m=n, mission=mission, engine=engine, status=prior["status"],
+                row.update(grid=n, m=n, mission=mission, engine=engine, density=str(density),
+                           length_period=length_period, status=prior["status"],
                            message=f"not run: {prior['status']} already at grid {prior['grid']}")
             else:
                 row = run_one(run)

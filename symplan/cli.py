@@ -192,6 +192,8 @@ def _add_bench(p: argparse.ArgumentParser) -> None:
     p.add_argument("--memory-mb", type=int, default=None, metavar="MB", help="address-space limit per run (RLIMIT_AS)")
     p.add_argument("--seed", type=int, default=0, help="grid seed (road lengths and lot pattern)")
     p.add_argument("--density", default="0.25", help="fraction of arrival states that are lots, in (0, 1]")
+    p.add_argument("--length-period", type=int, default=8, metavar="P",
+                   help="road lengths repeat every P rows/columns (a power of two; 0: every one drawn, default 8)")
     p.add_argument("--backend", default=None, help="BDD backend for the symbolic engine (cudd or autoref)")
     p.add_argument("--rows", default=None, metavar="FILE", help="append each row to FILE as a JSON line when it completes")
     fmt = p.add_mutually_exclusive_group()
@@ -203,7 +205,7 @@ def _run_bench(args, out: Output) -> int:
     from . import bench
 
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
-    bench.validate(args.grid, args.mission, engines, args.density, args.timeout, args.memory_mb)
+    bench.validate(args.grid, args.mission, engines, args.density, args.timeout, args.memory_mb, args.length_period)
     total = len(args.grid) * len(engines)
     count = [0]
     rows_file = open(args.rows, "a", encoding="utf-8") if args.rows else None
@@ -222,6 +224,7 @@ def _run_bench(args, out: Output) -> int:
 
     try:
         rows = bench.run_all(args.grid, args.mission, engines, seed=args.seed, density=args.density,
+                             length_period=args.length_period,
                              timeout=args.timeout, memory_mb=args.memory_mb, backend=args.backend, on_row=on_row)
     finally:
         if rows_file:

@@ -72,7 +72,7 @@ def test_json_and_csv_rows_have_the_documented_fields(capsys):
     (["--grid", "8", "--density", "lots"], "not a number"),
     (["--grid", "8", "--mission", "Z"], "unknown grid mission"),
     (["--grid", "8", "--engines", "symbolic,quantum"], "unknown engine"),
-    (["--grid", "8", "--timeout", "0"], "positive"),
+    (["--grid", "8", "--timeout", "0"], "positive"), (["--grid", "8", "--length-period", "3"], "power of two"),
 ])
 def test_bad_input_exits_2_with_a_one_line_message(args, message, capsys):
     assert main(["bench", *args]) == 2

@@ -15,13 +15,13 @@ The spec is the value the explicit form (``symplan.systems.grid.explicit_system`
 ``tests/systems/test_grid.py`` decodes these relations and compares them edge by edge, per weight.
 
 **Where the heading bits sit.** The engine's ``Layout`` interleaves the fields by bit
-significance, aligned at the least significant bit, so a 2-bit heading field lands at the bottom
-of the order. The relation is a union over four directions, and with ``h'`` decided last its BDD
-must carry all four (and both length tables) at once: on 4096×4096 that is ~380k nodes per
-weight against ~24k with the heading on top (measured). So by default (``heading_on_top``) the
-heading rides as the most significant bit of the coordinate fields — ``x = (h0, x-bits)``,
-``y = (h1, y-bits)``, both padded to one width — which puts ``h`` at the top of the order
-without any change to the engine.
+significance, aligned at the least significant bit, so the 2-bit heading field lands near the
+bottom of the order. ``heading_on_top=True`` instead rides the heading as the most significant bit
+of the coordinate fields (``x = (h0, x-bits)``, ``y = (h1, y-bits)``, padded to one width). The
+relation alone is smaller that way when the length tables are irregular (24k against 380k nodes
+per weight on 4096×4096), but the engine's sets are not, and the whole solve is slower: on
+mission A, 128×128 periodic lengths 0.6 s (bottom) against 3.0 s (top), 256×256 aperiodic 17 s
+against 25 s. So the default is the plain layout (fields ``h, x, y``).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ __all__ = ["GridEncoding", "grid_encoding"]
 class GridEncoding(SystemEncoding):
     """The grid of ``spec`` as a ``SystemEncoding`` (see the module docstring)."""
 
-    def __init__(self, spec: GridSpec, heading_on_top: bool = True):
+    def __init__(self, spec: GridSpec, heading_on_top: bool = False):
         self.spec = spec
         self.heading_on_top = heading_on_top
         if heading_on_top:
@@ -159,6 +159,6 @@ def _low_bits(v: Vec, low: int, value: int):
     return Vec(v.bdd, v.bits[-k:]).eq_const(value)
 
 
-def grid_encoding(spec: GridSpec, heading_on_top: bool = True) -> GridEncoding:
+def grid_encoding(spec: GridSpec, heading_on_top: bool = False) -> GridEncoding:
     """Return the structured symbolic encoding of the grid ``spec``."""
     return GridEncoding(spec, heading_on_top=heading_on_top)

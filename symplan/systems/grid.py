@@ -20,6 +20,10 @@ The model, decided once for both forms:
 - **Lengths.** Every horizontal road in row ``y`` has length ``row_lengths[y]``, every vertical
   road in column ``x`` has ``col_lengths[x]``; integers drawn uniformly from ``lengths`` (inclusive)
   by a generator seeded with ``seed`` (prefix-stable: a larger grid keeps a smaller grid's rows).
+  By default ``length_period`` rows (and columns) are drawn and then repeat, like the lots: a
+  city of repeated blocks, whose BDDs stay small at any size. ``length_period=None`` draws every
+  row and column independently — an irregular city, where the symbolic engine's sets grow with N
+  (the benchmark measures both regimes).
 - **Lots.** A lot sits at the end of a lane, on its right-hand side, just before the
   intersection; driving that lane ends in the arrival state, which carries the lot's proposition
   ``gather`` or ``upload``. Lots repeat with period ``period`` (a power of two) in x and y: a
@@ -69,6 +73,7 @@ class GridSpec:
     density: Fraction
     lengths: tuple[int, int]
     period: int
+    length_period: int | None
     row_lengths: tuple[int, ...]
     col_lengths: tuple[int, ...]
     #: ``(px, py, h, prop)``: arrival state ``(x, y, h)`` with ``x % period == px`` and
@@ -134,12 +139,14 @@ def _check_side(value, what: str) -> int:
 
 
 def grid_spec(n: int, m: int | None = None, *, seed: int = 0, density: float | Fraction | str = 0.25,
-              lengths: tuple[int, int] = (1, 4), period: int | None = None) -> GridSpec:
+              lengths: tuple[int, int] = (1, 4), period: int | None = None,
+              length_period: int | None = 8) -> GridSpec:
     """Return the validated spec of the ``n × m`` grid (``m`` defaults to ``n``).
 
     ``density`` is the fraction of arrival states that are lots, in (0, 1]; ``lengths`` the
     inclusive range road lengths are drawn from; ``period`` the lot pattern's period (a power of
-    two; by default the smallest one >= 4 that holds at least two lots at this density).
+    two; by default the smallest one >= 4 that holds at least two lots at this density);
+    ``length_period`` the period of the road lengths (a power of two), ``None`` for none.
     """
     n = _check_side(n, "width")
     m = _check_side(n if m is None else m, "height")
@@ -158,6 +165,9 @@ def grid_spec(n: int, m: int | None = None, *, seed: int = 0, density: float | F
             period *= 2
     elif isinstance(period, bool) or not isinstance(period, int) or period < 1 or period & (period - 1):
         raise ModelError(f"grid lot period {period!r} is not a power of two")
+    if length_period is not None and (isinstance(length_period, bool) or not isinstance(length_period, int)
+                                      or length_period < 1 or length_period & (length_period - 1)):
+        raise ModelError(f"grid length period {length_period!r} is not a power of two")
     slots = [(px, py, h) for py in range(period) for px in range(period) for h in range(4)]
     count = min(len(slots), max(2, round(dens * len(slots))))
     chosen = random.Random(f"grid-lots/{seed}/{period}").sample(slots, count)
@@ -167,11 +177,17 @@ def grid_spec(n: int, m: int | None = None, *, seed: int = 0, density: float | F
     cols = random.Random(f"grid-cols/{seed}")
     a = (n // 2 - 1, m // 2)
     return GridSpec(
-        n=n, m=m, seed=seed, density=dens, lengths=(lo, hi), period=period,
-        row_lengths=tuple(rows.randint(lo, hi) for _ in range(m)),
-        col_lengths=tuple(cols.randint(lo, hi) for _ in range(n)),
+        n=n, m=m, seed=seed, density=dens, lengths=(lo, hi), period=period, length_period=length_period,
+        row_lengths=_draw(rows, lo, hi, m, length_period),
+        col_lengths=_draw(cols, lo, hi, n, length_period),
         pattern=pattern, forbidden=(a, (a[0] + 1, a[1])),
     )
+
+
+def _draw(rng: random.Random, lo: int, hi: int, count: int, period: int | None) -> tuple[int, ...]:
+    """Return ``count`` lengths: ``period`` draws repeated, or ``count`` independent draws."""
+    drawn = [rng.randint(lo, hi) for _ in range(count if period is None else min(period, count))]
+    return tuple(drawn[i % len(drawn)] for i in range(count))
 
 
 def _check_lengths(lengths) -> tuple[int, int]:
@@ -211,6 +227,7 @@ def explicit_system(spec: GridSpec) -> WeightedTS:
 
 
 def grid_system(n: int, m: int | None = None, *, seed: int = 0, density: float | Fraction | str = 0.25,
-                lengths: tuple[int, int] = (1, 4)) -> WeightedTS:
+                lengths: tuple[int, int] = (1, 4), length_period: int | None = 8) -> WeightedTS:
     """Return the ``n × m`` road grid as an explicit ``WeightedTS`` (see the module docstring)."""
-    return explicit_system(grid_spec(n, m, seed=seed, density=density, lengths=lengths))
+    return explicit_system(grid_spec(n, m, seed=seed, density=density, lengths=lengths,
+                                     length_period=length_period))

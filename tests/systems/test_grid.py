@@ -94,6 +94,16 @@ def test_the_seed_decides_lengths_and_lots_and_nothing_else_does():
     assert big.row_lengths[:6] == small.row_lengths and big.col_lengths[:6] == small.col_lengths
 
 
+def test_road_lengths_repeat_with_their_period_unless_drawn_one_by_one():
+    periodic = grid_spec(40, 24, seed=3, length_period=8)
+    assert all(periodic.row_lengths[y] == periodic.row_lengths[y % 8] for y in range(24))
+    assert all(periodic.col_lengths[x] == periodic.col_lengths[x % 8] for x in range(40))
+    free = grid_spec(40, 24, seed=3, length_period=None)
+    assert free.row_lengths[:8] == periodic.row_lengths[:8]
+    assert free.col_lengths[8:] != periodic.col_lengths[8:]  # 32 more independent draws
+    assert set(free.col_lengths) == {1, 2, 3, 4}
+
+
 def test_low_density_enlarges_the_period_so_both_kinds_of_lot_exist():
     spec = grid_spec(16, density=0.01)
     assert spec.period == 8
@@ -106,7 +116,8 @@ def test_low_density_enlarges_the_period_so_both_kinds_of_lot_exist():
     (dict(n=True), "not an integer"),
     (dict(n=4, density=0), "outside"), (dict(n=4, density=1.5), "outside"), (dict(n=4, density="x"), "not a number"),
     (dict(n=4, lengths=(0, 3)), "positive"), (dict(n=4, lengths=(3, 1)), "exceeds"),
-    (dict(n=4, period=3), "power of two"),
+    (dict(n=4, period=3), "power of two"), (dict(n=4, length_period=6), "power of two"),
+    (dict(n=4, length_period=0), "power of two"),
 ])
 def test_bad_grids_are_rejected_with_the_reason(kwargs, message):
     with pytest.raises(ModelError, match=message):
@@ -125,15 +136,17 @@ def _decode(layout, encoding, u, copies):
 
 
 @pytest.mark.parametrize("heading_on_top", [True, False])
-@pytest.mark.parametrize("n,m,seed,density", [(2, 2, 0, "0.25"), (3, 2, 1, "0.25"), (5, 3, 2, "0.5"),
-                                              (4, 7, 3, "0.1"), (8, 8, 4, "0.25"), (9, 6, 5, "1")])
-def test_structured_encoding_has_the_explicit_states_edges_weights_and_labels(n, m, seed, density, heading_on_top):
+@pytest.mark.parametrize("n,m,seed,density,length_period", [
+    (2, 2, 0, "0.25", 8), (3, 2, 1, "0.25", 2), (5, 3, 2, "0.5", None), (4, 7, 3, "0.1", 1),
+    (8, 8, 4, "0.25", None), (9, 6, 5, "1", 4), (11, 13, 6, "0.3", None)])
+def test_structured_encoding_has_the_explicit_states_edges_weights_and_labels(n, m, seed, density, length_period,
+                                                                             heading_on_top):
     import dd.cudd
 
     from symplan.symbolic.grid_encoding import grid_encoding
     from symplan.symbolic.layout import Layout
 
-    spec = grid_spec(n, m, seed=seed, density=density)
+    spec = grid_spec(n, m, seed=seed, density=density, length_period=length_period)
     ts = explicit_system(spec)
     enc = grid_encoding(spec, heading_on_top=heading_on_top)
     layout = Layout(dd.cudd.BDD(), enc.fields, 0)
