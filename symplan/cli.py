@@ -101,7 +101,7 @@ def _run_translate(args, out: Output) -> int:
     elif fmt == "dot":
         from .automata.dot import to_dot
 
-        out.write(to_dot(b))
+        out.write(to_dot(b, name=str(formula)))
     else:
         from .automata.hoa import to_hoa
 

@@ -221,7 +221,7 @@ class _Reader:
 
     def sequence(self, cont: int, break_to: int | None, top: bool = False) -> int:
         """Read statements up to '}', '::', 'fi' or 'od' and build them; return the entry node."""
-        return self._option_reader(top=top)(cont, break_to)
+        return self._read_sequence(top=top)(cont, break_to)
 
     def statement(self):
         """Read one statement; return its labels and a builder ``(cont, break_to) -> node``."""
@@ -240,7 +240,7 @@ class _Reader:
             options = []
             while self.peek().kind == "::":
                 self.take()
-                options.append(self._option_reader())
+                options.append(self._read_sequence())
             closing = "fi" if tok.kind == "if" else "od"
             if not options:
                 raise self.fail(f"'{tok.kind}' needs at least one ':: option'", tok)
@@ -286,7 +286,7 @@ class _Reader:
             return labels, lambda cont, break_to: self.new(_Node("step", line, guard=g, next=cont))
         raise self.fail(f"expected a statement, found {describe(tok)}", tok)
 
-    def _option_reader(self, top: bool = False):
+    def _read_sequence(self, top: bool = False):
         """Read a statement sequence now; build it later, when its continuations are known."""
         start = self.peek()
         stmts = []
@@ -313,6 +313,8 @@ class _Reader:
         target = None
         while self.peek().kind != "}":
             tok = self.peek()
+            if tok.kind == "eof":
+                raise self.fail("expected '}' closing 'atomic {', found the end of the input", tok)
             if target is not None:
                 raise self.fail("a statement after 'goto' inside 'atomic { … }'", tok)
             if tok.kind == "assert":
