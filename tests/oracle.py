@@ -52,32 +52,54 @@ def brute_force_costs(system: WeightedTS, automaton: Buchi, pi: Formula, max_len
     """Return the optimum of each cost mode over all accepted lassos with ``len(prefix + suffix) ≤ max_len``.
 
     ``{"suffix": min C, "run": min C′, "lex": min C′ among the lassos of minimum C}``;
-    every value is ``None`` when no such lasso exists.
+    every value is ``None`` when no such lasso exists. (Costs are computed on the system's
+    integer weights and scaled back; acceptance is only asked for cost pairs that could still
+    matter, i.e. not dominated in both C and C′ by an accepted lasso.)
     """
+    ints, scale = system.integer_weights
+    weight = {(u, v): w for (u, v, _), w in zip(system.edges, ints)}
     succ = [[d for d, _ in system.successors[q]] for q in range(system.num_states)]
+    is_pi = [evaluate(pi, lab) for lab in system.labels]
     labels = system.labels
     accepted: dict = {}
-    best_c = best_run = None
-    pairs: list[tuple[Fraction, Fraction]] = []
+    front: list[tuple[int, int]] = []  # accepted (C, C′) pairs, none dominating another
     path = [system.initial]
 
+    def costs(j: int) -> tuple[int, int] | None:
+        p, n = j, len(path) - j
+        if not any(is_pi[q] for q in path[j:]):
+            return None
+        run = path + path[j:] + path[j:]
+        t, last, c, c_run = 0, None, 0, 0
+        for i, q in enumerate(run):
+            if i:
+                t += weight[(run[i - 1], q)]
+            if not is_pi[q]:
+                continue
+            if last is not None:  # the gap from the previous π-position to this one
+                gap = t - last[1]
+                c_run = max(c_run, gap)
+                if p + n <= last[0]:  # it starts in the second copy: a gap of the cycle
+                    c = max(c, gap)
+            if i >= p + 2 * n:  # every gap starting before the third copy is seen
+                break
+            last = (i, t)
+        return c, c_run
+
     def visit():
-        nonlocal best_c, best_run
         last = path[-1]
         for j, q in enumerate(path):
             if q not in succ[last]:
                 continue
-            prefix, suffix = path[:j], path[j:]
-            key = (tuple(labels[x] for x in prefix), tuple(labels[x] for x in suffix))
+            pair = costs(j)
+            if pair is None or any(a <= pair[0] and b <= pair[1] for a, b in front):
+                continue
+            key = (tuple(labels[x] for x in path[:j]), tuple(labels[x] for x in path[j:]))
             ok = accepted.get(key)
             if ok is None:
                 ok = accepted[key] = automaton.accepts_lasso(list(key[0]), list(key[1]))
-            if not ok:
-                continue
-            c, c_run = lasso_costs(system, pi, prefix, suffix)
-            if c is None:
-                continue
-            pairs.append((c, c_run))
+            if ok:
+                front[:] = [(a, b) for a, b in front if not (pair[0] <= a and pair[1] <= b)] + [pair]
         if len(path) < max_len:
             for d in succ[last]:
                 path.append(d)
@@ -85,11 +107,14 @@ def brute_force_costs(system: WeightedTS, automaton: Buchi, pi: Formula, max_len
                 path.pop()
 
     visit()
-    if not pairs:
+    if not front:
         return {"suffix": None, "run": None, "lex": None}
-    best_c = min(c for c, _ in pairs)
-    best_run = min(r for _, r in pairs)
-    return {"suffix": best_c, "run": best_run, "lex": min(r for c, r in pairs if c == best_c)}
+    best_c = min(c for c, _ in front)
+    return {
+        "suffix": best_c * scale,
+        "run": min(r for _, r in front) * scale,
+        "lex": min(r for c, r in front if c == best_c) * scale,
+    }
 
 
 def check_lasso(system: WeightedTS, automaton: Buchi, pi: Formula, lasso) -> tuple[Fraction, Fraction]:

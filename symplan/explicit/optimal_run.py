@@ -201,7 +201,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     t = time.perf_counter()
     run = _assemble(prod, graph, plan, lim + 0.5, cost, starts, leads)
     seconds["witness"] = time.perf_counter() - t
-    prefix_v, suffix_v = run
+    prefix_v, suffix_v = _tuck(*run)
     prefix = tuple(int(prod.system[v]) for v in prefix_v)
     suffix = tuple(int(prod.system[v]) for v in suffix_v)
     c, c_run = run_costs(system, pi, prefix, suffix)
@@ -239,6 +239,14 @@ def _assemble(prod: Product, graph: SegmentGraph, plan: SCycle, limit: float, co
     first = plan.lead[0]
     lead = leads[int(np.flatnonzero(starts == first)[0])][:-1]
     return lead + ex.walk(plan.lead), cycle
+
+
+def _tuck(prefix: list[int], cycle: list[int]) -> tuple[list[int], list[int]]:
+    """Move the prefix's tail into the cycle while it repeats the cycle's last states (same run)."""
+    prefix, cycle = list(prefix), list(cycle)
+    while prefix and prefix[-1] == cycle[-1]:
+        cycle = [prefix.pop()] + cycle[:-1]
+    return prefix, cycle
 
 
 def _plain(prod: Product) -> sp.csr_matrix:

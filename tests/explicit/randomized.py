@@ -10,7 +10,7 @@ from symplan.ltl.syntax import TRUE, And, Not, Or, Prop
 from symplan.systems.ts import WeightedTS
 
 P, Q = Prop("p"), Prop("q")
-GUARDS = (TRUE, P, Not(P), Q, Not(Q), And((P, Q)), And((P, Not(Q))), Or((P, Q)), Or((Not(P), Q)))
+GUARDS = (TRUE, TRUE, TRUE, P, Not(P), Q, Not(Q), And((P, Q)), And((P, Not(Q))), Or((P, Q)), Or((Not(P), Q)))
 PIS = (P, P, P, Or((P, Q)), Not(Q))
 
 
@@ -33,7 +33,7 @@ def random_buchi(rng: random.Random, k_max: int = 3) -> Buchi:
     edges = []
     for s in range(k):
         for t in range(k):
-            if rng.random() < 0.6:
+            if rng.random() < 0.7:
                 edges.append((s, rng.choice(GUARDS), t))
         if rng.random() < 0.3:  # parallel edges with overlapping guards
             edges.append((s, rng.choice(GUARDS), rng.randrange(k)))

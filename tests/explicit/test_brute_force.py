@@ -11,8 +11,8 @@ from symplan.errors import Infeasible
 from symplan.explicit import solve
 from tests.oracle import brute_force_costs, check_lasso
 
-MAX_LEN = 7
-N_CASES = 320
+MAX_LEN = 8
+N_CASES = 704
 
 
 def _case(seed: int):
@@ -20,10 +20,10 @@ def _case(seed: int):
     return random_system(rng, 2, 5, 3), random_buchi(rng), rng.choice(PIS)
 
 
-@pytest.mark.parametrize("block", range(8))
+@pytest.mark.parametrize("block", range(16))
 def test_engine_matches_brute_force(block):
     long_runs = feasible = 0
-    for seed in range(block * N_CASES // 8, (block + 1) * N_CASES // 8):
+    for seed in range(block * N_CASES // 16, (block + 1) * N_CASES // 16):
         system, automaton, pi = _case(seed)
         brute = brute_force_costs(system, automaton, pi, MAX_LEN)
         for mode in ("suffix", "run", "lex"):
@@ -44,5 +44,5 @@ def test_engine_matches_brute_force(block):
                 long_runs += 1
                 assert brute[mode] is None or got <= brute[mode], f"seed {seed} {mode}: engine {got} > {brute[mode]}"
     # the bound covers the engine's own answer almost always, so equality is what is tested
-    assert long_runs <= 0.1 * 3 * N_CASES / 8, f"block {block}: {long_runs} runs longer than {MAX_LEN}"
+    assert long_runs <= 0.1 * 3 * N_CASES / 16, f"block {block}: {long_runs} runs longer than {MAX_LEN}"
     assert feasible >= 5, f"block {block}: only {feasible} feasible instances, the generator is too strict"
