@@ -8,8 +8,10 @@ The word has positions ``0 .. n-1`` (``n = len(prefix) + len(cycle)``); the succ
 ``i`` is ``i + 1``, and the successor of the last position is ``len(prefix)``, the start of
 the cycle. On this one-successor graph a position satisfies a formula exactly when the
 corresponding suffix of the infinite word does, so each subformula's truth is a set of
-positions, kept as the bits of an ``int``. ``X`` is a shift; ``U`` and ``M`` are least
-fixpoints, ``R`` and ``W`` greatest ones, each reached in at most ``n + 1`` rounds.
+positions, kept as the bits of an ``int`` (bit i: position i). ``X`` is a shift; ``U``
+(and ``F``, ``M``) are least fixpoints, computed in closed form in time linear in the
+lasso (``LassoWord._until``); ``R`` (and ``G``, ``W``) are greatest fixpoints, the
+complements of least fixpoints of the dual equations.
 """
 
 from __future__ import annotations
@@ -65,14 +67,24 @@ class LassoWord:
         last = (m >> self.loop & 1) << (self.n - 1)
         return (m >> 1) | last
 
-    def _fixpoint(self, start: int, update) -> int:
-        """Iterate ``update`` from ``start`` (0: least, all: greatest) until it is stable."""
-        z = start
-        while True:
-            new = update(z)
-            if new == z:
-                return z
-            z = new
+    def _until(self, a: int, b: int) -> int:
+        """Return the least Z with Z = b | (a & X Z): the positions where ``a U b`` holds.
+
+        A witness for a position of the lasso lies less than one cycle past both the position
+        and the prefix, so Z is the same on the word unrolled once more (prefix, cycle,
+        cycle), read as a finite word: Z_i = b_i | (a_i & Z_(i+1)), nothing past its end.
+        That recurrence spreads each b backwards through the run of a before it. With the
+        bits in reverse order it spreads upwards, and integer addition does exactly that:
+        adding the seeds s to the mask m of a-or-b runs carries each lowest seed through the
+        rest of its run, clearing it. So Z = s | (m & ~(m + s)), in time linear in the word.
+        """
+        n, p = self.n, self.loop
+        length = n + (n - p)
+        a = a | (a >> p) << n  # the cycle's bits again, after the end
+        b = b | (b >> p) << n
+        m, s = _reversed(a | b, length), _reversed(b, length)
+        z = s | (m & ~(m + s))
+        return _reversed(z & ((1 << length) - 1), length) & self.full
 
     def _eval(self, g: Formula) -> int:
         m = self._memo
@@ -99,13 +111,11 @@ class LassoWord:
             return bits
         if isinstance(g, Next):
             return self._next(m[g.arg])
-        X, fix = self._next, self._fixpoint
-        if isinstance(g, Finally):  # least Z = b | X Z
-            b = m[g.arg]
-            return fix(0, lambda z: b | X(z))
-        if isinstance(g, Globally):  # greatest Z = b & X Z
-            b = m[g.arg]
-            return fix(full, lambda z: b & X(z))
+        until = self._until
+        if isinstance(g, Finally):  # F b = true U b
+            return until(full, m[g.arg])
+        if isinstance(g, Globally):  # greatest Z = b & X Z, the complement of F !b
+            return full & ~until(full, full & ~m[g.arg])
         a, b = m[g.left], m[g.right]
         if isinstance(g, Xor):
             return a ^ b
@@ -113,15 +123,22 @@ class LassoWord:
             return (full & ~a) | b
         if isinstance(g, Equiv):
             return full & ~(a ^ b)
-        if isinstance(g, Until):  # least Z = b | (a & X Z)
-            return fix(0, lambda z: b | (a & X(z)))
-        if isinstance(g, Release):  # greatest Z = b & (a | X Z)
-            return fix(full, lambda z: b & (a | X(z)))
-        if isinstance(g, WeakUntil):  # greatest Z = b | (a & X Z)
-            return fix(full, lambda z: b | (a & X(z)))
-        if isinstance(g, StrongRelease):  # least Z = b & (a | X Z)
-            return fix(0, lambda z: b & (a | X(z)))
+        if isinstance(g, Until):
+            return until(a, b)
+        # The greatest fixpoints are complements of least ones (gfp f = !lfp !f!):
+        na, nb = full & ~a, full & ~b
+        if isinstance(g, Release):  # greatest Z = b & (a | X Z) = !(!a U !b)
+            return full & ~until(na, nb)
+        if isinstance(g, WeakUntil):  # greatest Z = b | (a & X Z) = !(!b U (!a & !b))
+            return full & ~until(nb, na & nb)
+        if isinstance(g, StrongRelease):  # least Z = b & (a | X Z) = b U (a & b)
+            return until(b, a & b)
         raise TypeError(f"not a formula node: {type(g).__name__}")
+
+
+def _reversed(x: int, width: int) -> int:
+    """Return ``x`` with its ``width`` low bits in reverse order."""
+    return int(format(x, f"0{width}b")[::-1], 2)
 
 
 def holds_on_lasso(

@@ -111,6 +111,16 @@ def test_positions_other_than_the_start():
     assert [word.holds(Next(a), i) for i in range(3)] == [True, False, True]
 
 
+def test_a_long_lasso():
+    n = 20000
+    cycle = [A] * (n - 1) + [B]
+    assert holds_on_lasso(parse("G(a U b) & G F b & G(a -> X(a U b))"), [NONE, A], cycle)
+    assert not holds_on_lasso(parse("F G a"), [NONE, A], cycle)
+    word = LassoWord([NONE], cycle)
+    assert not word.holds(parse("X(a U (a & b))"))
+    assert word.holds(parse("!b U b")) and not word.holds(parse("b R !b"))  # b R !b = G !b
+
+
 def test_letters_may_be_any_iterables_of_names():
     assert holds_on_lasso(parse("a U b"), [["a"], {"a"}], [("b",)])
 
@@ -196,10 +206,11 @@ def brute(f, prefix, cycle):
 def test_fixpoints_agree_with_the_brute_definition(seed):
     rng = random.Random(seed)
     names = ("a", "b", "c")[: 2 + seed % 2]
+    longer = seed >= 4  # long runs of a letter exercise the carries of the closed-form U
     for k in range(80):
         f = random_formula(rng, names, 4)
         for _ in range(4):
-            prefix, cycle = random_lasso(rng, names)
+            prefix, cycle = random_lasso(rng, names, *((6, 9) if longer else (3, 4)))
             word = LassoWord(prefix, cycle)
             got = [word.holds(f, i) for i in range(len(prefix) + len(cycle))]
             assert got == brute(f, prefix, cycle), (
