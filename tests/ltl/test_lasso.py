@@ -114,7 +114,7 @@ def test_positions_other_than_the_start():
 def test_a_long_lasso():
     n = 20000
     cycle = [A] * (n - 1) + [B]
-    assert holds_on_lasso(parse("G(a U b) & G F b & G(a -> X(a U b))"), [NONE, A], cycle)
+    assert holds_on_lasso(parse("G(a U b) & G F b & G(a -> X(a U b))"), [A, A], cycle)
     assert not holds_on_lasso(parse("F G a"), [NONE, A], cycle)
     word = LassoWord([NONE], cycle)
     assert not word.holds(parse("X(a U (a & b))"))
