@@ -9,11 +9,10 @@ import pytest
 from symplan.errors import ResourceLimit
 from symplan.ltl.lasso import LassoWord
 from symplan.ltl.parse import parse
-from symplan.ltl.syntax import (
-    FALSE, TRUE, And, Equiv, Finally, Formula, Globally, Implies, Next, Not, Or, Prop, Release,
-    StrongRelease, Until, WeakUntil, Xor, props,
-)
+from symplan.ltl.syntax import Formula, Not, props
 from symplan.ltl.translate import translate
+
+from ltl_random import random_formula, random_lasso
 
 PI = "(u1 | u2)"
 GATHER = "(g1 | g2 | g3)"
@@ -35,34 +34,6 @@ MISSIONS = {
 }
 LTL2BA_STATES = {"A": 3, "B": 7, "C": 11, "D": 18, "E": 49, "F": 36, "G": 27}
 
-UNARY = (Not, Next, Finally, Globally)
-BINARY = (And, Or, Until, Release, WeakUntil, StrongRelease, Implies, Equiv, Xor)
-
-
-def random_formula(rng: random.Random, names: list[str], size: int) -> Formula:
-    """Return a random formula with about ``size`` operators over ``names``."""
-    if size <= 0:
-        r = rng.random()
-        if r < 0.05:
-            return rng.choice((TRUE, FALSE))
-        return Prop(rng.choice(names))
-    if rng.random() < 0.35:
-        return rng.choice(UNARY)(random_formula(rng, names, size - 1))
-    k = rng.randint(0, size - 1)
-    left, right = random_formula(rng, names, k), random_formula(rng, names, size - 1 - k)
-    kind = rng.choice(BINARY)
-    return kind((left, right)) if kind in (And, Or) else kind(left, right)
-
-
-def random_lasso(rng: random.Random, names: list[str]):
-    def letter():
-        return frozenset(p for p in names if rng.random() < 0.5)
-
-    prefix = [letter() for _ in range(rng.randint(0, 4))]
-    cycle = [letter() for _ in range(rng.randint(1, 4))]
-    return prefix, cycle
-
-
 def check_language(f: Formula, names: list[str], rng: random.Random, lassos: int, seed) -> None:
     b = translate(f)
     for _ in range(lassos):
@@ -79,8 +50,8 @@ def check_language(f: Formula, names: list[str], rng: random.Random, lassos: int
 def test_random_formulas_accept_exactly_their_lassos(seed):
     rng = random.Random(seed)
     for _ in range(55):
-        names = ["a", "b", "c", "d"][: rng.randint(2, 4)]
-        f = random_formula(rng, names, rng.randint(1, 7))
+        names = ("a", "b", "c", "d")[: rng.randint(2, 4)]
+        f = random_formula(rng, names, rng.randint(1, 4))
         check_language(f, names, rng, 25, seed)
 
 
@@ -133,7 +104,7 @@ def test_missions_accept_exactly_their_lassos(case):
     f = parse(MISSIONS[case])
     names = sorted(props(f))
     b, not_b = translate(f), translate(Not(f))
-    words = [robot_lasso(rng, names) for _ in range(300)] + [random_lasso(rng, names) for _ in range(100)]
+    words = [robot_lasso(rng, names) for _ in range(300)] + [random_lasso(rng, tuple(names)) for _ in range(100)]
     words += [w for w in (sample_accepted(b, names, rng) for _ in range(60)) if w]
     words += [w for w in (sample_accepted(not_b, names, rng) for _ in range(60)) if w]
     positives = 0

@@ -16,28 +16,13 @@ from __future__ import annotations
 
 from ...automata.buchi import Buchi
 from ...automata.reduce import Graph, new_manager, simulation_reduce, to_buchi
+from ..normal import nnf, simplify as simplify_ltl
 from ..syntax import Formula, props
 from .alternating import build_alternating
-from .degeneralize import degeneralize
+from .degeneralize import degeneralize_best
 from .generalized import build_generalized
 
 __all__ = ["translate"]
-
-
-def _nnf(f: Formula) -> Formula:
-    try:
-        from ..normal import nnf
-    except ImportError:
-        from ._nnf import nnf
-    return nnf(f)
-
-
-def _simplify(f: Formula) -> Formula:
-    try:
-        from ..normal import simplify
-    except ImportError:
-        return f
-    return simplify(f)
 
 
 def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool = True) -> Buchi:
@@ -53,29 +38,13 @@ def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool 
 
         formula = parse(formula)
     ap = tuple(sorted(props(formula)))
-    f = _nnf(formula)
+    f = nnf(formula)
     if simplify:
-        f = _nnf(_simplify(f))
-    vwaa = build_alternating(f, ap, max_states)
-    gba = build_generalized(vwaa, max_states)
+        f = nnf(simplify_ltl(f))
     bdd = new_manager(ap)
-    cube_bdd: dict = {}
-
-    def label(cube) -> object:
-        u = cube_bdd.get(cube)
-        if u is None:
-            pos, neg = cube
-            u = bdd.true
-            for i, p in enumerate(ap):
-                if pos >> i & 1:
-                    u &= bdd.var(p)
-                elif neg >> i & 1:
-                    u &= ~bdd.var(p)
-            cube_bdd[cube] = u
-        return u
-
-    edges = tuple((s, label(c), m, d) for s, c, m, d in gba.edges)
-    g = Graph(bdd, ap, len(gba.states), gba.initial, edges, gba.num_marks, None)
+    vwaa = build_alternating(f, ap, bdd, max_states)
+    gba = build_generalized(vwaa, max_states)
+    g = Graph(bdd, ap, len(gba.states), gba.initial, gba.edges, gba.num_marks, None)
     g = simulation_reduce(g)
-    g = simulation_reduce(degeneralize(g, max_states))
+    g = degeneralize_best(g, max_states, simulation_reduce)
     return to_buchi(g)

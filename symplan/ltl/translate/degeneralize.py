@@ -6,16 +6,23 @@ skips over every mark it carries at once, and the states at level n are acceptin
 only matter inside accepting strongly connected components: an edge that enters another
 component lands at the level where its target was first built (reusing states instead of
 making new ones), and in components with no accepting cycle everything stays at level 0.
+
+The order of the marks changes the result a lot (a formula like GF a ∧ GF b ∧ G(a → X(¬a U b))
+wants its levels in the order its runs meet the marks). So ``degeneralize_best`` first drops
+the marks that others imply, then sizes the plain degeneralization for many orders (cheap),
+and fully reduces only the few most promising ones.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
+from itertools import permutations
+from typing import Callable, Sequence
 
-from ...automata.reduce import Graph, scc_info
+from ...automata.reduce import Graph, scc_info, trim
 from .alternating import too_many_states
 
-__all__ = ["degeneralize"]
+__all__ = ["degeneralize", "degeneralize_best", "drop_implied_marks", "reorder_marks"]
 
 
 def degeneralize(g: Graph, max_states: int) -> Graph:
@@ -65,3 +72,75 @@ def degeneralize(g: Graph, max_states: int) -> Graph:
         k += 1
     accepting = frozenset(i for i, (_, level) in enumerate(order) if level == n)
     return Graph(g.bdd, g.ap, len(order), initial, tuple(edges), 0, accepting)
+
+
+def _cycle_edges(g: Graph) -> list[int]:
+    """Return the indices of the edges inside a strongly connected component (on some cycle)."""
+    comp, _ = scc_info(g)
+    return [k for k, (s, _, _, d) in enumerate(g.edges) if comp[s] == comp[d]]
+
+
+def reorder_marks(g: Graph, order: Sequence[int]) -> Graph:
+    """Return ``g`` with mark ``order[i]`` renamed ``i``; marks left out of ``order`` vanish."""
+    def rename(m: int) -> int:
+        return sum(1 << i for i, k in enumerate(order) if m >> k & 1)
+
+    edges = tuple((s, lb, rename(m), d) for s, lb, m, d in g.edges)
+    return replace(g, edges=edges, num_marks=len(order))
+
+
+def drop_implied_marks(g: Graph) -> Graph:
+    """Remove each mark whose edges (on cycles) include another mark's edges.
+
+    A cycle through the other then passes it too, so no cycle changes its verdict (of two
+    marks on the same edges the first is kept). Edges on no cycle do not count.
+    """
+    inner = _cycle_edges(g)
+    carriers = [frozenset(k for k in inner if g.edges[k][2] >> j & 1) for j in range(g.num_marks)]
+    keep = [
+        j for j in range(g.num_marks)
+        if not any(
+            i != j and (carriers[i] < carriers[j] or (carriers[i] == carriers[j] and i < j))
+            for i in range(g.num_marks)
+        )
+    ]
+    return g if len(keep) == g.num_marks else reorder_marks(g, keep)
+
+
+def _candidate_orders(g: Graph, max_states: int, limit: int = 120) -> list[tuple[int, ...]]:
+    """Return mark orders, best first by the size of the plain (unreduced) degeneralization."""
+    n = g.num_marks
+
+    def size(order) -> int:
+        return trim(degeneralize(reorder_marks(g, order), max_states)).num_states
+
+    if n <= 1:
+        return [tuple(range(n))]
+    orders: list[tuple[int, ...]]
+    if n <= 5:
+        orders = list(permutations(range(n)))
+    else:
+        # Too many orders: insert the marks one by one where the partial order is smallest.
+        order: list[int] = []
+        for j in range(n):
+            tries = [tuple(order[:i] + [j] + order[i:]) for i in range(len(order) + 1)]
+            order = list(min(tries, key=lambda o: size(o + tuple(k for k in range(n) if k not in o))))
+        orders = [tuple(range(n)), tuple(order)]
+    orders = orders[:limit]
+    sizes = {o: size(o) for o in orders}
+    return sorted(orders, key=lambda o: sizes[o])
+
+
+def degeneralize_best(
+    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 4
+) -> Graph:
+    """Degeneralize ``g`` under a few promising mark orders; return the smallest after ``finish``."""
+    if g.accepting is not None or g.num_marks <= 1:
+        return finish(degeneralize(g, max_states))
+    g = drop_implied_marks(g)
+    best = None
+    for order in _candidate_orders(g, max_states)[:tries]:
+        h = finish(degeneralize(reorder_marks(g, order), max_states))
+        if best is None or (h.num_states, len(h.edges)) < (best.num_states, len(best.edges)):
+            best = h
+    return best

@@ -2,49 +2,58 @@
 
 Gastin & Oddoux (CAV 2001), section 3. A state is a set of alternating states (a mask), read
 as their conjunction; its transitions are the products of one transition per member. There is
-one acceptance mark per final (until-like) alternating state f: a transition carries it when
-its target does not contain f, or when f's own component chose a transition leaving f.
+one acceptance mark per final (until-like) alternating state f: a transition (a, e) carries it
+when f ∉ e, or when f has a transition (a', e') with a ⇒ a', e' ⊆ e and f ∉ e'.
+
 Products are built one member at a time and pruned as they grow (Gastin & Oddoux's
-simplification of the generalized automaton): (a, e, M) is dropped when some (a', e', M') has
-a ⇒ a', e' ⊆ e and M ⊆ M' — anything the dropped one accepts the other accepts too.
+simplification of the generalized automaton, on letters): one label per (target, marks), and a
+letter is dropped from (a, e, M) when some (a', e', M') ≠ it with e' ⊆ e and M ⊆ M' reads it —
+whatever the dropped transition accepts, the other accepts too.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from .alternating import Alternating, too_many_states
-from .cubes import TOP, Cube, conjoin, implies
 
-__all__ = ["Generalized", "build_generalized"]
+__all__ = ["Generalized", "build_generalized", "transitions"]
 
-MarkedTransition = tuple[Cube, int, int]  # (label, target mask, mark mask over final states)
+MarkedTransition = tuple[Any, int, int]  # (label BDD, target mask, mark mask over final states)
 
 
 @dataclass(frozen=True)
 class Generalized:
-    """A generalized Büchi automaton whose edges ``(src, cube, marks, dst)`` carry marks.
+    """A generalized Büchi automaton whose edges ``(src, label, marks, dst)`` carry marks.
 
     ``states[i]`` is the mask of alternating states that state ``i`` conjoins; mark ``k``
-    stands for the ``k``-th final alternating state; ``num_marks`` of them in all.
+    stands for the ``k``-th final alternating state that some state contains; ``num_marks``
+    of them in all.
     """
 
     states: tuple[int, ...]
     initial: tuple[int, ...]
-    edges: tuple[tuple[int, Cube, int, int], ...]
+    edges: tuple[tuple[int, Any, int, int], ...]
     num_marks: int
 
 
-def _prune(ts: list[MarkedTransition]) -> list[MarkedTransition]:
-    out: list[MarkedTransition] = []
-    for t in ts:
-        if any(implies(t[0], u[0]) and u[1] & ~t[1] == 0 and t[2] & ~u[2] == 0 for u in out):
-            continue
-        out = [
-            u for u in out
-            if not (implies(u[0], t[0]) and t[1] & ~u[1] == 0 and u[2] & ~t[2] == 0)
-        ]
-        out.append(t)
+def _prune(bdd, ts: list[MarkedTransition]) -> list[MarkedTransition]:
+    groups: dict[tuple[int, int], Any] = {}
+    for a, e, m in ts:
+        key = (e, m)
+        groups[key] = groups[key] | a if key in groups else a
+    items = [(a, e, m) for (e, m), a in groups.items() if a != bdd.false]
+    out = []
+    for a, e, m in items:
+        better = bdd.false
+        for a2, e2, m2 in items:
+            if (e2 != e or m2 != m) and e2 & ~e == 0 and m & ~m2 == 0:
+                better |= a2
+        if better != bdd.false:
+            a &= ~better
+        if a != bdd.false:
+            out.append((a, e, m))
     return out
 
 
@@ -57,22 +66,41 @@ def _members(mask: int):
 
 def transitions(vwaa: Alternating, mask: int) -> list[MarkedTransition]:
     """Return the pruned transitions of the conjunction ``mask`` of alternating states."""
-    partial: list[MarkedTransition] = [(TOP, 0, 0)]
-    for q in _members(mask):
+    bdd = vwaa.bdd
+    partial: list[MarkedTransition] = [(bdd.true, 0, 0)]
+    # Members with one transition first: they do not multiply the partial products.
+    for q in sorted(_members(mask), key=lambda q: len(vwaa.delta[q])):
         bit = 1 << q
         is_final = vwaa.final & bit
         grown = []
         for a, e, m in partial:
             for b, f in vwaa.delta[q]:
-                c = conjoin(a, b)
-                if c is None:
-                    continue
-                grown.append((c, e | f, m | bit if is_final and not f & bit else m))
-        partial = _prune(grown)
+                c = a & b
+                if c != bdd.false:
+                    grown.append((c, e | f, m | bit if is_final and not f & bit else m))
+        partial = _prune(bdd, grown)
         if not partial:
-            break
-    # A final state absent from the target is fulfilled as well.
-    return [(a, e, m | (vwaa.final & ~e)) for a, e, m in partial]
+            return []
+    # Gastin & Oddoux's marks: f is fulfilled when absent from the target, or on the letters
+    # where one of f's own transitions that leaves f is implied (whichever member chose).
+    pieces = [(a, e, m | (vwaa.final & ~e)) for a, e, m in partial]
+    for f in _members(vwaa.final & mask):
+        split = []
+        for a, e, m in pieces:
+            if m >> f & 1 or not e >> f & 1:
+                split.append((a, e, m))
+                continue
+            ok = bdd.false
+            for f_a, f_e in vwaa.delta[f]:
+                if f_e & ~e == 0 and not f_e >> f & 1:
+                    ok |= f_a
+            yes, no = a & ok, a & ~ok
+            if yes != bdd.false:
+                split.append((yes, e, m | 1 << f))
+            if no != bdd.false:
+                split.append((no, e, m))
+        pieces = split
+    return _prune(bdd, pieces)
 
 
 def build_generalized(vwaa: Alternating, max_states: int) -> Generalized:
@@ -92,7 +120,7 @@ def build_generalized(vwaa: Alternating, max_states: int) -> Generalized:
             order.append(mask)
         return i
 
-    initial = tuple(dict.fromkeys(visit(e) for _, e in _initial(vwaa)))
+    initial = tuple(dict.fromkeys(visit(e) for e in vwaa.initial))
     raw_edges = []
     k = 0
     while k < len(order):
@@ -112,8 +140,3 @@ def build_generalized(vwaa: Alternating, max_states: int) -> Generalized:
                 marks |= 1 << j
         edges.append((src, a, marks, dst))
     return Generalized(tuple(order), initial, tuple(edges), len(finals))
-
-
-def _initial(vwaa: Alternating) -> list[tuple[Cube, int]]:
-    # The initial disjuncts are pure state sets (their labels are always the full cube).
-    return [t for t in vwaa.initial if t[0] == TOP]
