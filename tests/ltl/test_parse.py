@@ -31,6 +31,10 @@ SPELLINGS = [
     ("a U b", Until(a, b)), ("a R b", Release(a, b)), ("a V b", Release(a, b)),
     ("a W b", WeakUntil(a, b)), ("a M b", StrongRelease(a, b)),
     ("(a)", a), ("((a))", a), ("  a\t", a),
+    # Spot's Unicode spellings, as printed in papers
+    ("¬a", Not(a)), ("a ∧ b", And((a, b))), ("a ∨ b", Or((a, b))), ("a ⊕ b", Xor(a, b)),
+    ("a → b", Implies(a, b)), ("a ⇒ b", Implies(a, b)), ("a ↔ b", Equiv(a, b)),
+    ("a ⇔ b", Equiv(a, b)), ("○a", Next(a)), ("◇a", Finally(a)), ("□a", Globally(a)),
 ]
 
 
@@ -232,6 +236,11 @@ def test_the_paper_missions_parse_in_formula_1_form(case):
     assert isinstance(f, And)
     assert Globally(Finally(Or((Prop("u1"), Prop("u2"))))) in f.args
     assert parse(str(f)) == f
+
+
+def test_a_mission_pasted_from_the_paper_reads_as_written():
+    pasted = "GF (g1 ∨ g2 ∨ g3) ∧GF(u1 ∨ u2) ∧G((u1 ∨ u2)⇒ X ((¬u1 ∧ ¬u2)U (g1 ∨ g2 ∨ g3)))"
+    assert parse(pasted) == parse(MISSIONS["B"])
 
 
 def test_mission_e_reads_its_first_until_before_the_conjunction():
