@@ -23,7 +23,7 @@ from .syntax import (
 
 __all__ = ["parse", "parse_propositional", "NAME_PATTERN", "KEYWORDS", "MAX_DEPTH"]
 
-#: The deepest operator nesting accepted. Formula values hash and print recursively, so a
+#: The deepest operator nesting accepted (X X a nests 2 deep). Formula values hash and print recursively, so a
 #: deeper formula would fail later with a RecursionError; it is refused here, clearly.
 MAX_DEPTH = 400
 
@@ -145,8 +145,8 @@ def parse(text: str) -> Formula:
 
 
 def _depth(f: Formula) -> int:
-    """Return the nesting depth of ``f`` (an atom has depth 1), without recursion."""
-    deepest, stack = 0, [(f, 1)]
+    """Return how many operators deep ``f`` nests (an atom: 0), without recursion."""
+    deepest, stack = 0, [(f, 0)]
     while stack:
         g, d = stack.pop()
         deepest = max(deepest, d)

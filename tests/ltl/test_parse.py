@@ -183,12 +183,12 @@ def test_garbage_never_leaks_lark_exceptions():
 
 
 def test_nesting_is_limited_with_a_clear_error():
-    assert str(parse("X" * (MAX_DEPTH - 1) + "a")) == "X" * (MAX_DEPTH - 1) + "a"
+    assert str(parse("X" * MAX_DEPTH + "a")) == "X" * MAX_DEPTH + "a"
     assert parse("(" * 1000 + "a" + ")" * 1000) == Prop("a")  # parentheses add no depth
     with pytest.raises(LTLSyntaxError, match=f"nested {MAX_DEPTH + 1} operators deep"):
-        parse("!(" * MAX_DEPTH + "a" + ")" * MAX_DEPTH)
+        parse("!(" * (MAX_DEPTH + 1) + "a" + ")" * (MAX_DEPTH + 1))
     with pytest.raises(LTLSyntaxError, match="at most"):
-        parse(" U ".join(["a"] * (MAX_DEPTH + 1)))
+        parse(" U ".join(["a"] * (MAX_DEPTH + 2)))
 
 
 def test_parse_rejects_what_is_not_text():
