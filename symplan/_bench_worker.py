@@ -56,6 +56,14 @@ def _solve(request: dict[str, Any], system, automaton, pi):
     return solve(system, automaton, pi, cost, **kwargs)
 
 
+def _check(spec, task, lasso) -> list[str]:
+    """Return why ``lasso`` is not a correct plan of ``task`` on the grid (``symplan.verify``, on a lazy view)."""
+    from .systems.grid import GridView
+    from .verify import check
+
+    return check(GridView(spec), task.formula, task.pi, lasso)
+
+
 def execute(request: dict[str, Any]) -> dict[str, Any]:
     """Run one (grid, mission, engine) request; return the measured fields of its row."""
     row: dict[str, Any] = {}
@@ -76,6 +84,12 @@ def execute(request: dict[str, Any]) -> dict[str, Any]:
         t = time.perf_counter()
         lasso = _solve(request, system, automaton, task.pi)
         row["solve_seconds"] = time.perf_counter() - t
+        t = time.perf_counter()
+        faults = _check(spec, task, lasso)
+        row["verify_seconds"] = time.perf_counter() - t
+        if faults:
+            raise RuntimeError(f"the plan fails verification: {'; '.join(faults)}")
+        row["verified"] = True
         row["status"] = "ok"
         row["cost"] = lasso.cost
         row["cost_run"] = lasso.cost_run

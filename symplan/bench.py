@@ -34,11 +34,12 @@ ENGINES = ("symbolic", "explicit")
 ROW_FIELDS = (
     "grid", "m", "mission", "engine", "density", "length_period", "status", "cost", "cost_run", "seconds", "cpu_seconds",
     "peak_rss_mb", "system_states", "buchi_states", "product_states", "reachable_states", "backend",
-    "bdd_nodes", "relation_nodes", "image_ops", "tau_probes", "reordering", "cycle_length", "build_seconds", "translate_seconds", "solve_seconds",
+    "bdd_nodes", "relation_nodes", "image_ops", "tau_probes", "reordering", "cycle_length", "verified", "build_seconds", "translate_seconds", "solve_seconds", "verify_seconds",
     "process_seconds", "agree", "message",
 )
 
-_FLOAT_FIELDS = ("seconds", "cpu_seconds", "peak_rss_mb", "build_seconds", "translate_seconds", "solve_seconds")
+_FLOAT_FIELDS = ("seconds", "cpu_seconds", "peak_rss_mb", "build_seconds", "translate_seconds", "solve_seconds",
+                 "verify_seconds")
 _POLL = 0.02  # seconds between checks on a running child
 
 

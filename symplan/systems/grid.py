@@ -44,13 +44,13 @@ import random
 from dataclasses import dataclass
 from functools import cached_property
 from fractions import Fraction
-from typing import Iterator
+from typing import Iterator, Sequence
 
 from ..errors import ModelError
 from .ts import WeightedTS
 
 __all__ = [
-    "GridSpec", "grid_spec", "grid_system", "explicit_system",
+    "GridSpec", "GridView", "grid_spec", "grid_system", "explicit_system",
     "HEADINGS", "DIRECTIONS", "GATHER", "UPLOAD", "FORBIDDEN_FROM", "FORBIDDEN_TO",
 ]
 
@@ -231,3 +231,56 @@ def grid_system(n: int, m: int | None = None, *, seed: int = 0, density: float |
     """Return the ``n × m`` road grid as an explicit ``WeightedTS`` (see the module docstring)."""
     return explicit_system(grid_spec(n, m, seed=seed, density=density, lengths=lengths,
                                      length_period=length_period))
+
+
+class _Lazy(Sequence):
+    """A read-only sequence computed per index (names or labels of a grid too large to list)."""
+
+    def __init__(self, count: int, item):
+        self._count, self._item = count, item
+
+    def __len__(self) -> int:
+        return self._count
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [self._item(k) for k in range(*i.indices(self._count))]
+        if not -self._count <= i < self._count:
+            raise IndexError(i)
+        return self._item(i % self._count)
+
+
+class GridView:
+    """The lookups ``symplan.verify`` makes on a system, answered from a ``GridSpec`` by arithmetic.
+
+    Checking a plan on a 4096×4096 grid must not build its 67 million states: this view has the
+    ``WeightedTS`` attributes the checker reads (``names``, ``labels``, ``initial``,
+    ``num_states``, ``index``, ``weight``) and computes each answer when asked.
+    """
+
+    def __init__(self, spec: GridSpec):
+        self.spec = spec
+        self.num_states = spec.num_states
+        self.initial = spec.index(*spec.initial)
+        self.names = _Lazy(spec.num_states, lambda i: spec.name(*spec.coords(i)))
+        self.labels = _Lazy(spec.num_states, lambda i: spec.labels_of(*spec.coords(i)))
+
+    def index(self, name: str) -> int:
+        """Return the index of the state called ``name`` (``KeyError`` if there is none)."""
+        spec = self.spec
+        try:
+            x, rest = name[1:].split("_")
+            x, y, h = int(x), int(rest[:-1]), HEADINGS.index(rest[-1])
+        except (ValueError, IndexError):
+            raise KeyError(name) from None
+        if not (name[0] == "i" and 0 <= x < spec.n and 0 <= y < spec.m) or spec.name(x, y, h) != name:
+            raise KeyError(name)
+        return spec.index(x, y, h)
+
+    def weight(self, src: int, dst: int) -> Fraction | None:
+        """Return w(src, dst), or ``None`` when there is no such edge."""
+        x, y, h = self.spec.coords(src)
+        for nx, ny, d, w in self.spec.moves(x, y, h):
+            if self.spec.index(nx, ny, d) == dst:
+                return Fraction(w)
+        return None

@@ -164,3 +164,19 @@ def test_structured_encoding_has_the_explicit_states_edges_weights_and_labels(n,
         want = {i for i, lab in enumerate(ts.labels) if prop in lab}
         assert _decode(layout, enc, enc.label(layout, prop), ("cur",)) == want, prop
     assert [enc.state_name(i) for i in range(ts.num_states)] == list(ts.names)
+
+
+def test_grid_view_answers_like_the_explicit_system():
+    from symplan.systems.grid import GridView
+
+    spec = grid_spec(5, 4, seed=9)
+    ts, view = explicit_system(spec), GridView(spec)
+    assert (view.num_states, view.initial) == (ts.num_states, ts.initial)
+    assert list(view.names) == list(ts.names) and list(view.labels) == list(ts.labels)
+    assert all(view.index(name) == i for i, name in enumerate(ts.names))
+    for name in ("i5_0E", "i0_4N", "x0_0E", "i0_0Q", "i1_2", ""):
+        with pytest.raises(KeyError):
+            view.index(name)
+    for a in range(ts.num_states):
+        for b in range(ts.num_states):
+            assert view.weight(a, b) == ts.weight(a, b)
