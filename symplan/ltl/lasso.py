@@ -91,12 +91,9 @@ class LassoWord:
         full = self.full
         if isinstance(g, Const):
             return full if g.value else 0
-        if isinstance(g, Prop):
-            bits = 0
-            for i, letter in enumerate(self.letters):
-                if g.name in letter:
-                    bits |= 1 << i
-            return bits
+        if isinstance(g, Prop):  # one digit per position, the last position first
+            name = g.name
+            return int("".join("1" if name in x else "0" for x in reversed(self.letters)), 2)
         if isinstance(g, Not):
             return full & ~m[g.arg]
         if isinstance(g, And):
