@@ -10,7 +10,9 @@ A plan is accepted only if, recomputed from the system alone,
 3. both costs (COMMON cost semantics: C of eq. 2 and C′ of eq. 5) computed here from the
    system's exact weights equal the ones the plan reports.
 
-``check`` lists every reason a plan fails; ``verify`` is ``not check(...)``.
+``check`` lists every reason a plan fails; ``verify`` is ``not check(...)``. Of the system they
+read only ``names``, ``labels``, ``initial``, ``num_states``, ``index`` and ``weight``, so a lazy
+view of a huge system (``symplan.systems.grid.GridView``) can be checked without building it.
 """
 
 from __future__ import annotations
