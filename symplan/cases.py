@@ -1,0 +1,279 @@
+"""The paper's Table 1 again: missions A–G planned on the testbed, beside the paper's own numbers.
+
+``load_missions`` reads ``encodings/missions.toml`` (the cases' formulas, π, intents and the
+paper's Table 1 rows); ``run_cases`` plans each case with ``symplan.plan.plan`` (which verifies
+every plan) on the testbed's compiled system and returns one ``CaseRow`` per case.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from decimal import Decimal
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Callable
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised only on Python 3.10
+    import tomli as tomllib
+
+from .errors import FormatError, SymplanError
+from .systems.roads import UNITS
+from .systems.ts import WeightedTS
+
+__all__ = [
+    "CAR_SPEED",
+    "PaperRow",
+    "Mission",
+    "MissionSet",
+    "CaseRow",
+    "encodings_dir",
+    "load_missions",
+    "run_case",
+    "run_cases",
+]
+
+#: The Khepera III's speed on the testbed, m/s. The paper gives no number ("constant speed ν");
+#: its Table 1 pairs each case's optimal length with the time observed on the robot, and the
+#: seven rows together give 59.83 m in 23.6 min = 0.04225 m/s, which reproduces every
+#: row's minutes to the paper's one decimal (6.23 m → 2.5 min, …, 10.48 m → 4.1 min).
+CAR_SPEED = Fraction("0.04225")
+
+
+def encodings_dir() -> Path:
+    """Return the repository's ``encodings/`` folder (the package is installed in place)."""
+    import symplan
+
+    here = Path(symplan.__file__).resolve().parents[1] / "encodings"
+    if not (here / "missions.toml").is_file():
+        raise FormatError(
+            "the encodings folder with missions.toml is not beside the symplan package "
+            "(give --missions FILE and --system FILE)",
+            str(here),
+        )
+    return here
+
+
+@dataclass(frozen=True)
+class PaperRow:
+    """One row of the paper's Table 1 (times as the paper writes them, e.g. ``"~1"``)."""
+
+    buchi_states: int
+    product_states: int
+    length_m: Fraction
+    time_min: Fraction
+    translate_s: str
+    plan_s: str
+
+
+@dataclass(frozen=True)
+class Mission:
+    """One case: its LTL formula (Spot syntax), the optimizing proposition π, and the paper's row."""
+
+    case: str
+    formula: str
+    pi: str
+    intent: str
+    paper_formula: str
+    table1: PaperRow | None
+
+
+@dataclass(frozen=True)
+class MissionSet:
+    """The missions file: its cases, the system they run on and the unit of its weights."""
+
+    cases: tuple[Mission, ...]
+    system: Path
+    unit: str
+    source: Path
+
+    def case(self, name: str) -> Mission:
+        """Return the mission of case ``name`` (``KeyError`` if none)."""
+        return {m.case: m for m in self.cases}[name]
+
+
+@dataclass(frozen=True)
+class CaseRow:
+    """The result of one case: sizes, the optimal cost and run, timings, and the paper's row."""
+
+    case: str
+    formula: str
+    pi: str
+    system: str
+    engine: str
+    backend: str | None
+    buchi_states: int
+    product_states: int
+    reachable_states: int
+    cost: Fraction
+    unit: str
+    prefix: tuple[str, ...]
+    suffix: tuple[str, ...]
+    seconds: dict[str, float]
+    verified: bool
+    paper: PaperRow | None
+
+    @property
+    def cost_m(self) -> Fraction:
+        """The optimal maximum distance between uploads, in metres (exact)."""
+        return self.cost * UNITS[self.unit]
+
+    @property
+    def travel_min(self) -> Fraction:
+        """The time that distance takes at ``CAR_SPEED``, in minutes (exact)."""
+        return self.cost_m / CAR_SPEED / 60
+
+    def to_json(self) -> dict[str, Any]:
+        """Return the row as ``symplan cases --json`` writes it (CONTRACTS.md)."""
+        doc: dict[str, Any] = {
+            "case": self.case,
+            "formula": self.formula,
+            "pi": self.pi,
+            "system": self.system,
+            "engine": self.engine,
+            "backend": self.backend,
+            "buchi_states": self.buchi_states,
+            "product_states": self.product_states,
+            "reachable_states": self.reachable_states,
+            "cost": self.cost,
+            "unit": self.unit,
+            "cost_m": round(float(self.cost_m), 4),
+            "travel_min": round(float(self.travel_min), 3),
+            "prefix": list(self.prefix),
+            "suffix": list(self.suffix),
+            "seconds": {k: round(v, 6) for k, v in self.seconds.items()},
+            "verified": self.verified,
+        }
+        if self.paper is not None:
+            p = self.paper
+            doc["paper"] = {
+                "buchi_states": p.buchi_states,
+                "product_states": p.product_states,
+                "length_m": p.length_m,
+                "time_min": p.time_min,
+                "translate_s": p.translate_s,
+                "plan_s": p.plan_s,
+            }
+        return doc
+
+
+# ---------------------------------------------------------------------------------------------
+def _number(value: Any, what: str, where: str) -> Fraction:
+    if isinstance(value, bool) or not isinstance(value, (int, Decimal)):
+        raise FormatError(f"{what} must be a number, not {value!r}", where)
+    return Fraction(value)
+
+
+def _text(table: dict, key: str, what: str, where: str) -> str:
+    value = table.get(key)
+    if not isinstance(value, str) or not value.strip():
+        raise FormatError(f"{what}: {key!r} must be a non-empty string", where)
+    return value
+
+
+def load_missions(path: str | Path | None = None) -> MissionSet:
+    """Read the missions file (default: ``encodings/missions.toml``) and return its cases."""
+    source = Path(path) if path is not None else encodings_dir() / "missions.toml"
+    where = str(source)
+    try:
+        text = source.read_text(encoding="utf-8")
+    except OSError as err:
+        raise FormatError(f"cannot read the file: {err.strerror or err}", where) from None
+    try:
+        doc = tomllib.loads(text, parse_float=Decimal)
+    except tomllib.TOMLDecodeError as err:
+        raise FormatError(f"malformed TOML: {err}", where) from None
+    system = _text(doc, "system", "top level", where)
+    unit = doc.get("unit", "m")
+    if unit not in UNITS:
+        raise FormatError(f"unit {unit!r} is not one of {', '.join(UNITS)}", where)
+    default_pi = doc.get("pi")
+    cases = doc.get("cases")
+    if not isinstance(cases, list) or not cases or not all(isinstance(c, dict) for c in cases):
+        raise FormatError("no [[cases]] tables", where)
+    missions = []
+    seen = set()
+    for k, spec in enumerate(cases):
+        name = spec.get("case")
+        what = f"case {name!r}" if isinstance(name, str) else f"case #{k + 1}"
+        name = _text(spec, "case", what, where)
+        if name in seen:
+            raise FormatError(f"{what}: duplicate case", where)
+        seen.add(name)
+        pi = spec.get("pi", default_pi)
+        if not isinstance(pi, str) or not pi.strip():
+            raise FormatError(f"{what}: no 'pi' (and no top-level pi)", where)
+        row = spec.get("table1")
+        paper = None
+        if row is not None:
+            if not isinstance(row, dict):
+                raise FormatError(f"{what}: table1 must be a table", where)
+            try:
+                paper = PaperRow(
+                    int(row["buchi_states"]), int(row["product_states"]),
+                    _number(row["length_m"], f"{what} table1.length_m", where),
+                    _number(row["time_min"], f"{what} table1.time_min", where),
+                    str(row.get("translate_s", "")), str(row.get("plan_s", "")),
+                )
+            except KeyError as err:
+                raise FormatError(f"{what}: table1 lacks {err.args[0]!r}", where) from None
+        missions.append(Mission(name, _text(spec, "formula", what, where), pi,
+                                str(spec.get("intent", "")), str(spec.get("paper", "")), paper))
+    return MissionSet(tuple(missions), (source.parent / system).resolve(), unit, source)
+
+
+def run_case(mission: Mission, system: WeightedTS, *, engine: str = "symbolic",
+             unit: str = "m", system_path: str = "") -> CaseRow:
+    """Plan one case on ``system`` (verified by ``plan``) and return its row."""
+    from .plan import plan
+
+    found = plan(system, mission.formula, mission.pi, engine=engine)
+    if found.verified is not True:  # plan() raises on a failed check; never report an unchecked run
+        raise SymplanError(f"case {mission.case}: the plan was not verified")
+    return CaseRow(
+        case=mission.case,
+        formula=mission.formula,
+        pi=mission.pi,
+        system=system_path,
+        engine=found.engine,
+        backend=found.backend,
+        buchi_states=found.buchi_states,
+        product_states=found.product_states,
+        reachable_states=found.reachable_states,
+        cost=found.cost,
+        unit=unit,
+        prefix=found.prefix,
+        suffix=found.suffix,
+        seconds=dict(found.seconds),
+        verified=True,
+        paper=mission.table1,
+    )
+
+
+def run_cases(missions: MissionSet | None = None, *, system: str | Path | None = None,
+              engine: str = "symbolic", only: tuple[str, ...] = (),
+              on_row: Callable[[CaseRow], None] | None = None) -> list[CaseRow]:
+    """Plan every case (or those named in ``only``) and return their rows, in file order.
+
+    ``system`` overrides the missions file's system; ``on_row`` is called with each row as it
+    is done (for progress).
+    """
+    from .systems.json_io import load_system
+
+    missions = missions if missions is not None else load_missions()
+    path = Path(system) if system is not None else missions.system
+    unknown = set(only) - {m.case for m in missions.cases}
+    if unknown:
+        raise FormatError(f"no case {', '.join(sorted(unknown))} (cases: "
+                          f"{', '.join(m.case for m in missions.cases)})", str(missions.source))
+    ts = load_system(path)
+    rows = []
+    for mission in missions.cases:
+        if only and mission.case not in only:
+            continue
+        rows.append(run_case(mission, ts, engine=engine, unit=missions.unit, system_path=str(path)))
+        if on_row is not None:
+            on_row(rows[-1])
+    return rows
