@@ -176,7 +176,7 @@ def formula_bdd(bdd: Any, f: Formula, label: Callable[[str], Any]):
     if isinstance(f, (Xor, Implies, Equiv)):
         a, b = formula_bdd(bdd, f.left, label), formula_bdd(bdd, f.right, label)
         if isinstance(f, Xor):
-            return a ^ b
+            return ~a.equiv(b)
         if isinstance(f, Implies):
             return ~a | b
         return a.equiv(b)

@@ -141,8 +141,9 @@ class Vec:
         for i in range(width):
             a = other._var(i) if i < other.width else bdd.false
             kb = bdd.true if (k >> i) & 1 else bdd.false
-            s = a ^ kb ^ carry
-            carry = (a & kb) | (carry & (a ^ kb))
+            a_kb = ~a.equiv(kb)  # dd's Function has no ``^``
+            s = ~a_kb.equiv(carry)
+            carry = (a & kb) | (carry & a_kb)
             x = self._var(i) if i < self.width else bdd.false
             r &= x.equiv(s)
         return r & ~carry
@@ -154,20 +155,22 @@ def from_sorted_keys(bdd: Any, bits: Sequence[str], keys: Sequence[int], lo: int
     Built by recursion on the bits, splitting the sorted list at each bit (SYMBOLIC.md: 5–8×
     faster than OR-ing one cube per key); full subranges become ``true`` at once.
     """
-    n = len(bits)
     hi = len(keys) if hi is None else hi
-    variables = [bdd.var(b) for b in bits]
+    return _build(bdd, [bdd.var(b) for b in bits], keys, lo, hi, 0, 0)
 
-    def build(lo: int, hi: int, level: int, base: int):
-        if lo >= hi:
-            return bdd.false
-        if hi - lo == 1 << (n - level):
-            return bdd.true
-        half = base + (1 << (n - level - 1))
-        mid = bisect.bisect_left(keys, half, lo, hi)
-        return bdd.ite(variables[level], build(mid, hi, level + 1, half), build(lo, mid, level + 1, base))
 
-    return build(lo, hi, 0, 0)
+def _build(bdd: Any, variables: list, keys: Sequence[int], lo: int, hi: int, level: int, base: int):
+    # A module-level recursion: a nested one would keep its BDDs alive in a reference cycle,
+    # and dd.autoref's manager refuses to be collected before its nodes.
+    n = len(variables)
+    if lo >= hi:
+        return bdd.false
+    if hi - lo == 1 << (n - level):
+        return bdd.true
+    half = base + (1 << (n - level - 1))
+    mid = bisect.bisect_left(keys, half, lo, hi)
+    return bdd.ite(variables[level], _build(bdd, variables, keys, mid, hi, level + 1, half),
+                   _build(bdd, variables, keys, lo, mid, level + 1, base))
 
 
 class Layout:
