@@ -65,11 +65,11 @@ from ..result import COST_MODES, Lasso
 from ..systems.ts import WeightedTS
 from .bottleneck import SCycle, min_bottleneck_cycle, min_lex_bottleneck, min_run_bottleneck
 from .product import Product, build_product
-from .shortest_paths import SegmentGraph, path_to, shortest_path_tree
+from .shortest_paths import LayeredSearch, SegmentGraph, TooLarge, path_to, shortest_path_tree
 
 __all__ = ["solve", "run_costs"]
 
-_OPTIONS = {"initial_limit", "chunk_bytes"}
+_OPTIONS = {"initial_limit", "chunk_bytes", "dense_entries"}
 
 
 def run_costs(system: WeightedTS, pi: Formula, prefix, suffix) -> tuple[Fraction, Fraction]:
@@ -179,12 +179,24 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     starts = start_cost = leads = None
     if cost != "suffix":
         starts, start_cost, leads = _first_pi(prod, graph)
-    limit = float(options.get("initial_limit", 16 * max_w))
+    limit = float(options.get("initial_limit", 2 * max_w))
+    chunk_bytes = options.get("chunk_bytes", 1 << 28)
+    # per-source scipy Dijkstra costs O(|V|) each just to set up; when that is small, use it,
+    # else the all-sources layered search (falling back to scipy if it outgrows its budget)
+    layered = LayeredSearch(graph) if graph.ns * graph.size > options.get("dense_entries", 1 << 22) else None
     rounds = 0
     while True:
         rounds += 1
         lim = limit if limit < graph.bound else np.inf
-        seg = graph.segments(lim + 0.5, options.get("chunk_bytes", 1 << 28))
+        seg = None
+        if layered is not None:
+            try:
+                layered.advance(lim)
+                seg = layered.segments()
+            except TooLarge:
+                layered = None
+        if seg is None:
+            seg = graph.segments(lim + 0.5, chunk_bytes)
         if cost == "suffix":
             plan = min_bottleneck_cycle(seg, graph.ns)
         elif cost == "run":
@@ -194,6 +206,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
         if (plan is not None and plan.value <= lim) or lim == np.inf:
             break
         limit *= 4
+    backend = "numpy" if layered is not None else "scipy"
     seconds["search"] = time.perf_counter() - t
     if plan is None:
         raise Infeasible()  # a fair cycle exists, so this means π-free leads only; kept for safety
@@ -216,7 +229,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
         reachable_states=prod.num_vertices,
         buchi_path=tuple(int(prod.buchi[v]) for v in (*prefix_v, *suffix_v)),
         stats={
-            "backend": "scipy",
+            "backend": backend,
             "product_edges": prod.num_edges,
             "pi_states": graph.ns,
             "accepting_states": int(prod.accepting.sum()),

@@ -24,6 +24,8 @@ Distances are float64 on integer weights: exact while every path weight is below
 
 from __future__ import annotations
 
+import heapq
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
@@ -31,7 +33,7 @@ from scipy.sparse.csgraph import dijkstra
 from ..errors import ResourceLimit
 from .product import Product
 
-__all__ = ["SegmentGraph", "Segments", "shortest_path_tree", "path_to"]
+__all__ = ["SegmentGraph", "Segments", "LayeredSearch", "TooLarge", "shortest_path_tree", "path_to"]
 
 _EXACT = 2.0**53
 
@@ -121,6 +123,119 @@ class SegmentGraph:
             cat(a0, np.int64), cat(b0, np.int64), cat(c0, np.int64),
             cat(a1, np.int64), cat(b1, np.int64), cat(c1, np.int64),
         )
+
+
+class _SortedSet:
+    """A set of int64 keys as a few sorted runs, merged like a binary counter (amortized O(log))."""
+
+    def __init__(self):
+        self.runs: list[np.ndarray] = []
+        self.size = 0
+
+    def contains(self, keys: np.ndarray) -> np.ndarray:
+        hit = np.zeros(len(keys), dtype=bool)
+        for run in self.runs:
+            i = np.searchsorted(run, keys)
+            i[i == len(run)] = 0
+            hit |= run[i] == keys
+        return hit
+
+    def add(self, keys: np.ndarray) -> None:
+        """Add sorted, unique keys not yet in the set."""
+        self.runs.append(keys)
+        self.size += len(keys)
+        while len(self.runs) > 1 and len(self.runs[-2]) <= 2 * len(self.runs[-1]):
+            b, a = self.runs.pop(), self.runs.pop()
+            merged = np.concatenate([a, b])
+            merged.sort()
+            self.runs.append(merged)
+
+
+class TooLarge(Exception):
+    """The pair search outgrew its budget; the caller falls back to per-source Dijkstra."""
+
+
+class LayeredSearch:
+    """All per-S-state segment searches at once, as one Dial search over (source, node) pairs.
+
+    Weights are integers ≥ 1, so the pairs at the smallest pending cost are final when taken
+    (Dial's buckets): each cost layer is a few numpy operations over every source together,
+    and the work is proportional to the pairs actually within the limit — on road grids with
+    dense sites a few dozen per source — instead of scipy's O(|V|) setup per source. The search
+    is resumable: ``advance(L)`` settles every pair of cost ≤ L and keeps the rest pending, so
+    growing the limit never repeats work.
+    """
+
+    def __init__(self, graph: SegmentGraph, max_pairs: int = 40_000_000, max_layers: int = 20_000):
+        m = graph.matrix
+        self.graph = graph
+        self.indptr = m.indptr.astype(np.int64)
+        self.deg = np.diff(self.indptr)
+        self.targets = m.indices.astype(np.int64)
+        self.weights = m.data.astype(np.int64)
+        self.size = graph.size
+        self.sink_base = 2 * graph.n
+        self.max_pairs, self.max_layers = max_pairs, max_layers
+        self.layers = 0
+        self.settled = _SortedSet()
+        self.pending: dict[int, list[np.ndarray]] = {
+            0: [np.arange(graph.ns, dtype=np.int64) * self.size + graph.source_node]
+        }
+        self.heap = [0] if graph.ns else []
+        self.sink_keys: list[np.ndarray] = []
+        self.sink_costs: list[np.ndarray] = []
+
+    def advance(self, limit: float) -> None:
+        """Settle every (source, node) pair of cost ≤ ``limit``."""
+        size, base = self.size, self.sink_base
+        while self.heap and self.heap[0] <= limit:
+            cost = heapq.heappop(self.heap)
+            keys = np.unique(np.concatenate(self.pending.pop(cost)))
+            keys = keys[~self.settled.contains(keys)]
+            if not len(keys):
+                continue
+            self.settled.add(keys)
+            self.layers += 1
+            if self.settled.size > self.max_pairs or self.layers > self.max_layers:
+                raise TooLarge()
+            node = keys % size
+            sink = node >= base
+            if sink.any():
+                self.sink_keys.append(keys[sink])
+                self.sink_costs.append(np.full(int(sink.sum()), cost, dtype=np.int64))
+            keys, node = keys[~sink], node[~sink]
+            rows, edge = _expand(self.indptr[node], self.deg[node])
+            new_keys = (keys - node)[rows] + self.targets[edge]
+            new_costs = cost + self.weights[edge]
+            order = np.argsort(new_costs, kind="stable")
+            new_keys, new_costs = new_keys[order], new_costs[order]
+            values, starts = np.unique(new_costs, return_index=True)
+            for value, part in zip(values.tolist(), np.split(new_keys, starts[1:])):
+                bucket = self.pending.get(value)
+                if bucket is None:
+                    self.pending[value] = bucket = []
+                    heapq.heappush(self.heap, value)
+                bucket.append(part)
+
+    def segments(self) -> Segments:
+        """Return the segments settled so far (all of cost ≤ the last ``advance`` limit)."""
+        g, size, base = self.graph, self.size, self.sink_base
+        none = [np.zeros(0, dtype=np.int64)]
+        keys = np.concatenate(self.sink_keys or none)
+        costs = np.concatenate(self.sink_costs or none)  # settled in increasing cost
+        src, node = np.divmod(keys, size)
+        t, layer = np.divmod(node - base, 2)
+        _, first = np.unique(src * g.ns + t, return_index=True)  # the cheaper layer comes first
+        one = layer == 1
+        return Segments(src[first], t[first], costs[first], src[one], t[one], costs[one])
+
+
+def _expand(starts: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For rows with CSR ``starts``/``counts``, return (row of each item, flat item index)."""
+    total = int(counts.sum())
+    rows = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
+    offsets = np.arange(total, dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
+    return rows, np.repeat(starts, counts) + offsets
 
 
 def shortest_path_tree(matrix, sources, limit: float = np.inf) -> tuple[np.ndarray, np.ndarray]:

@@ -26,13 +26,16 @@ def test_engine_matches_brute_force(block):
     for seed in range(block * N_CASES // 16, (block + 1) * N_CASES // 16):
         system, automaton, pi = _case(seed)
         brute = brute_force_costs(system, automaton, pi, MAX_LEN)
+        # odd seeds: the all-sources layered search (the default only on large products)
+        options = {"dense_entries": 0, "initial_limit": 1} if seed % 2 else {}
         for mode in ("suffix", "run", "lex"):
             try:
-                lasso = solve(system, automaton, pi, mode)
+                lasso = solve(system, automaton, pi, mode, **options)
             except Infeasible:
                 assert brute[mode] is None, f"seed {seed} {mode}: engine infeasible, brute force {brute[mode]}"
                 continue
             feasible += mode == "suffix"
+            assert lasso.stats["backend"] == ("numpy" if seed % 2 else "scipy")
             c, c_run = check_lasso(system, automaton, pi, lasso)
             got = c if mode == "suffix" else c_run
             if mode == "lex":

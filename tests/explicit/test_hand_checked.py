@@ -206,3 +206,34 @@ def test_bad_mode_and_option():
         solve(FIG2, gf_all("upload"), UPLOAD, "total")
     with pytest.raises(TypeError, match="unknown option"):
         solve(FIG2, gf_all("upload"), UPLOAD, colour="red")
+
+
+def test_both_segment_backends_agree_on_larger_systems():
+    # 20–40 states, 1–3 automaton states: scipy per-source Dijkstra and the layered pair search
+    # must give the same segments, hence the same plans, from any starting radius
+    from randomized import random_buchi, random_system
+    from symplan.explicit.product import build_product
+    from symplan.explicit.shortest_paths import LayeredSearch, SegmentGraph
+
+    compared = 0
+    for seed in range(30):
+        rng = random.Random(500 + seed)
+        ts, aut = random_system(rng, 20, 40, 4), random_buchi(rng)
+        graph = SegmentGraph(build_product(ts, aut, Prop("p")))
+        search = LayeredSearch(graph)
+        for limit in (3, 10, 40):
+            search.advance(limit)
+            a, b = search.segments(), graph.segments(limit + 0.5)
+            for name in ("0", "1"):
+                got = sorted(zip(*(getattr(a, k + name).tolist() for k in "abc")))
+                want = sorted(zip(*(getattr(b, k + name).tolist() for k in "abc")))
+                assert got == want, f"seed {500 + seed} limit {limit} d{name}"
+        for mode in ("suffix", "run", "lex"):
+            try:
+                x = solve(ts, aut, Prop("p"), mode)
+            except Infeasible:
+                continue
+            y = solve(ts, aut, Prop("p"), mode, dense_entries=0, initial_limit=1)
+            assert (x.cost, x.cost_run, x.prefix, x.suffix) == (y.cost, y.cost_run, y.prefix, y.suffix), seed
+            compared += 1
+    assert compared >= 20
