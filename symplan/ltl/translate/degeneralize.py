@@ -25,9 +25,12 @@ from .alternating import too_many_states
 __all__ = ["degeneralize", "degeneralize_best", "drop_implied_marks", "reorder_marks"]
 
 
-def degeneralize(g: Graph, max_states: int) -> Graph:
+def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False) -> Graph:
     """Return a state-based Büchi automaton with the language of the generalized ``g``.
 
+    Any level is a correct start inside a component (only what repeats counts), so the
+    entry level is free: the one the target was first built at, else 0 — or, with
+    ``enter_accepting``, the accepting level n (what ``F a`` wants: one accepting sink).
     Raises ResourceLimit when it would have more than ``max_states`` states.
     """
     n = g.num_marks
@@ -54,7 +57,8 @@ def degeneralize(g: Graph, max_states: int) -> Graph:
             first_level.setdefault(s, level)
         return i
 
-    initial = tuple(visit(s, 0) for s in g.initial)
+    entry = n if enter_accepting else 0
+    initial = tuple(visit(s, entry if good[comp[s]] else 0) for s in g.initial)
     edges = []
     k = 0
     while k < len(order):
@@ -63,7 +67,7 @@ def degeneralize(g: Graph, max_states: int) -> Graph:
             if not good[comp[d]]:
                 j = 0
             elif comp[d] != comp[s]:
-                j = first_level.get(d, 0)
+                j = first_level.get(d, entry)
             else:
                 j = 0 if level == n else level
                 while j < n and m >> j & 1:
@@ -107,15 +111,13 @@ def drop_implied_marks(g: Graph) -> Graph:
     return g if len(keep) == g.num_marks else reorder_marks(g, keep)
 
 
-def _candidate_orders(g: Graph, max_states: int, limit: int = 120) -> list[tuple[int, ...]]:
-    """Return mark orders, best first by the size of the plain (unreduced) degeneralization."""
+def _candidates(g: Graph, max_states: int, limit: int = 120) -> list[tuple[tuple[int, ...], bool]]:
+    """Return (mark order, entry policy) pairs, best first by the plain degeneralization's size."""
     n = g.num_marks
 
-    def size(order) -> int:
-        return trim(degeneralize(reorder_marks(g, order), max_states)).num_states
+    def size(order, enter: bool = False) -> int:
+        return trim(degeneralize(reorder_marks(g, order), max_states, enter)).num_states
 
-    if n <= 1:
-        return [tuple(range(n))]
     orders: list[tuple[int, ...]]
     if n <= 5:
         orders = list(permutations(range(n)))
@@ -126,21 +128,21 @@ def _candidate_orders(g: Graph, max_states: int, limit: int = 120) -> list[tuple
             tries = [tuple(order[:i] + [j] + order[i:]) for i in range(len(order) + 1)]
             order = list(min(tries, key=lambda o: size(o + tuple(k for k in range(n) if k not in o))))
         orders = [tuple(range(n)), tuple(order)]
-    orders = orders[:limit]
-    sizes = {o: size(o) for o in orders}
-    return sorted(orders, key=lambda o: sizes[o])
+    pairs = [(o, e) for o in orders[:limit] for e in (False, True)]
+    sizes = {p: size(*p) for p in pairs}
+    return sorted(pairs, key=lambda p: sizes[p])
 
 
 def degeneralize_best(
     g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 4
 ) -> Graph:
-    """Degeneralize ``g`` under a few promising mark orders; return the smallest after ``finish``."""
-    if g.accepting is not None or g.num_marks <= 1:
-        return finish(degeneralize(g, max_states))
+    """Degeneralize ``g`` in a few promising ways; return the smallest after ``finish``."""
+    if g.accepting is not None:
+        return finish(g)
     g = drop_implied_marks(g)
     best = None
-    for order in _candidate_orders(g, max_states)[:tries]:
-        h = finish(degeneralize(reorder_marks(g, order), max_states))
+    for order, enter in _candidates(g, max_states)[:tries]:
+        h = finish(degeneralize(reorder_marks(g, order), max_states, enter))
         if best is None or (h.num_states, len(h.edges)) < (best.num_states, len(best.edges)):
             best = h
     return best
