@@ -258,5 +258,6 @@ def test_translator_automata_survive_the_round_trip(formula):
 
     aut = translate(formula)
     back = read_never_claim(to_never_claim(aut, comment=formula))
-    assert back.num_states == aut.num_states
+    # A never claim has one initial state: several initial states cost one extra init state.
+    assert back.num_states == aut.num_states + (len(aut.initial) > 1)
     assert same_language_on(aut, back, random_lassos(random.Random(formula), sorted(aut.ap), 150)) == []
