@@ -37,8 +37,8 @@ __all__ = [
 
 #: The Khepera III's speed on the testbed, m/s. The paper gives no number ("constant speed ν");
 #: its Table 1 pairs each case's optimal length with the time observed on the robot, and the
-#: seven rows together give 59.83 m in 23.6 min = 0.04225 m/s, which reproduces every
-#: row's minutes to the paper's one decimal (6.23 m → 2.5 min, …, 10.48 m → 4.1 min).
+#: seven rows together give 59.83 m in 23.6 min = 0.042253 m/s; rounded to 4.225 cm/s it
+#: reproduces every row's minutes to the paper's one decimal (6.23 m → 2.5 min, …, 10.48 m → 4.1 min).
 CAR_SPEED = Fraction("0.04225")
 
 

@@ -63,12 +63,12 @@ def draw_network(net: RoadNetwork, *, run: Sequence[str] = (), ax: Any = None,
                     xytext=(0, 9), textcoords="offset points")
     states = {st.name: st for st in net.states}
     for node in net.intersections:
-        ax.plot(*node.pos, "s", ms=16, color="#333333", zorder=2)
-        ax.annotate(node.name, node.pos, color="white", ha="center", va="center", fontsize=8, zorder=3)
+        ax.plot(*node.pos, "s", ms=11, color="#333333", zorder=2)
+        ax.annotate(node.name, node.pos, color="white", ha="center", va="center", fontsize=6, zorder=3)
     for lot in net.lots:
         st = states[lot.name]
-        ax.plot(*st.pos, "s", ms=14, color=_lot_colour(st.props, lot.name), mec="black", zorder=2)
-        ax.annotate(lot.name, st.pos, ha="center", va="center", fontsize=8, zorder=3)
+        ax.plot(*st.pos, "s", ms=11, color=_lot_colour(st.props, lot.name), mec="black", zorder=2)
+        ax.annotate(lot.name, st.pos, ha="center", va="center", fontsize=6, zorder=3)
         b = states[lot.branch]
         ax.plot([b.pos[0], st.pos[0]], [b.pos[1], st.pos[1]], color="#666666", lw=0.8, zorder=1)
     for st in net.states:

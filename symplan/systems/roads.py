@@ -445,6 +445,14 @@ class _Reader:
         hits = [i + 1 for i, line in enumerate(self.lines) if pat.match(line)]
         return hits[k] if k < len(hits) else None
 
+    def _table_line(self, header: str) -> int | None:
+        """Return the 1-based line of the ``[header]`` table, if there is one."""
+        pat = re.compile(r"\s*\[\s*" + re.escape(header) + r"\s*\]")
+        for i, line in enumerate(self.lines):
+            if pat.match(line):
+                return i + 1
+        return None
+
     def _key_line(self, key: str) -> int | None:
         pat = re.compile(r"\s*(\[\s*intersections\s*\.\s*)?\"?" + re.escape(key) + r"\"?\s*[=\]]")
         for i, line in enumerate(self.lines):
@@ -520,7 +528,7 @@ class _Reader:
         head = doc.get("network", {})
         if not isinstance(head, dict):
             raise self.fail("'network' must be a table", self._key_line("network"))
-        hline = self._key_line("[network]") or None
+        hline = self._table_line("network")
         self.keys(head, _NETWORK_KEYS, "[network]", hline)
         unit = head.get("unit", "m")
         if unit not in UNITS:
@@ -531,9 +539,9 @@ class _Reader:
         default_depth = None
         if "lot_depth" in head:
             default_depth = self.number(head["lot_depth"], "[network] lot_depth", self._key_line("lot_depth"))
-        name = head.get("name", "")
-        if not isinstance(name, str):
-            raise self.fail(f"[network] name must be a string, not {name!r}", self._key_line("name"))
+        net_name = head.get("name", "")
+        if not isinstance(net_name, str):
+            raise self.fail(f"[network] name must be a string, not {net_name!r}", self._key_line("name"))
 
         nodes_doc = doc.get("intersections", {})
         if not isinstance(nodes_doc, dict):
@@ -613,7 +621,7 @@ class _Reader:
         else:
             offset = float(self.number(offset, "[network] lane_offset", self._key_line("lane_offset")))
         try:
-            return RoadNetwork(tuple(nodes), tuple(roads), tuple(lots), initial, unit, name, offset)
+            return RoadNetwork(tuple(nodes), tuple(roads), tuple(lots), initial, unit, net_name, offset)
         except ModelError as err:
             item = getattr(err, "item", None)
             line = None
