@@ -20,6 +20,30 @@ way the paper models its testbed (section 5.1, Fig. 6):
   state to the next state on the lane it turns into, from a branching point to the next, and
   into and out of lots. Turning is part of the road's length.
 
+The TOML file (``encodings/testbed/roads.toml`` is a full example)::
+
+    [network]
+    unit = "in"            # m, cm, mm, in, ft
+    initial = "u1"         # the state the car starts in
+    lot_depth = 10         # default depth of a lot
+
+    [intersections]
+    i1 = { pos = [0, 45] }                    # optional props = [...]
+
+    [[roads]]
+    name = "north"
+    from = "i1.E"          # leaves i1 through its east arm ...
+    to = "i2.W"            # ... and enters i2 through its west arm
+    length = 48.3          # exact decimal
+    points = [[20, 47]]    # optional interior polyline points
+
+    [[lots]]
+    name = "g3"
+    road = "north"
+    at = 7                 # from the road's `from` end (or fraction = 0.15)
+    side = "left"          # right (default) of a car driving from -> to, or left: the lane back
+    props = ["gather"]     # optional; depth = ... overrides lot_depth
+
 Geometry for pictures and the simulator: intersection positions, optional polyline ``points``
 per road, ``Road.polyline``, ``RoadNetwork.point_along`` (a point on a lane at a distance) and
 ``RoadNetwork.legs`` (each edge of the compiled system as a stretch of one lane).
@@ -30,7 +54,7 @@ from __future__ import annotations
 import math
 import re
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
 from functools import cached_property
@@ -184,7 +208,6 @@ class RoadNetwork:
     unit: str = "m"
     name: str = ""
     lane_offset: float = 0.0
-    _derived: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         _validate(self)
@@ -288,6 +311,22 @@ class RoadNetwork:
             out.append(StateInfo(lot.name, "lot", lot.name, frozenset((lot.name, *lot.props)), lpos,
                                  road=lot.road, at=lot.at))
         return tuple(out)
+
+    def state(self, name: str) -> StateInfo:
+        """Return what the compiled state ``name`` is (``KeyError`` if there is none)."""
+        return self._state_index[name]
+
+    @cached_property
+    def _state_index(self) -> dict[str, StateInfo]:
+        return {st.name: st for st in self.states}
+
+    def leg(self, src: str, dst: str) -> Leg:
+        """Return the lane stretch of the compiled edge ``src -> dst`` (``KeyError`` if none)."""
+        return self._leg_index[src, dst]
+
+    @cached_property
+    def _leg_index(self) -> dict[tuple[str, str], Leg]:
+        return {(g.src, g.dst): g for g in self.legs}
 
     @cached_property
     def legs(self) -> tuple[Leg, ...]:

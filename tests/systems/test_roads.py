@@ -274,3 +274,16 @@ def test_show_without_matplotlib_says_so(monkeypatch, testbed, tmp_path):
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib -> ImportError
     with pytest.raises(SymplanError, match="matplotlib"):
         save_network_picture(testbed[0], tmp_path / "x.png")
+
+
+def test_legs_cover_the_compiled_edges_and_drive_the_road(testbed):
+    net, ts = testbed
+    assert {(leg.src, leg.dst): leg.length for leg in net.legs} == edges_by_name(ts)
+    leg = net.leg("i4.E", "i2.N")  # the road case F forbids, driven northwards
+    assert (leg.road, leg.s0, leg.s1, leg.turn) == ("east", 46, 0, "left")
+    assert net.state("b.u2").kind == "branch" and net.state("i1.N").heading == "N"
+
+
+def test_cli_road_needs_an_action(capsys):
+    assert main(["road"]) == 2
+    assert "compile or show" in capsys.readouterr().err
