@@ -111,3 +111,12 @@ def test_cli_system_override(tmp_path, capsys):
     assert main(["cases", "--engine", "explicit", "--case", "B", "--system", str(ts), "--json"]) == 0
     (row,) = json.loads(capsys.readouterr().out)
     assert row["system"] == str(ts) and row["cost"] == 245.4
+
+
+def test_missing_encodings_folder_is_a_clear_error(monkeypatch, tmp_path):
+    import symplan
+    from symplan.errors import FormatError
+
+    monkeypatch.setattr(symplan, "__file__", str(tmp_path / "pkg" / "symplan" / "__init__.py"))
+    with pytest.raises(FormatError, match="give --missions FILE and --system FILE"):
+        load_missions()
