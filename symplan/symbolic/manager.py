@@ -26,6 +26,7 @@ BACKENDS = ("cudd", "autoref")
 #: CUDD's memory ceiling unless the caller gives one: large problems fail cleanly instead of
 #: taking the whole (shared) machine.
 DEFAULT_MAX_MEMORY = 2 * 1024**3
+SMALL_MEMORY, LARGE_MEMORY, SMALL_PROBLEM = 64 * 1024**2, 1024**3, 10**5
 
 
 @dataclass
@@ -43,7 +44,7 @@ class Manager:
     """One BDD manager with its backend, reordering setting and counters."""
 
     def __init__(self, backend: str | None = None, reordering: bool | None = None,
-                 max_memory: int | None = None):
+                 max_memory: int | None = None, size_hint: int = 0):
         if backend is None:
             try:
                 module = importlib.import_module("dd.cudd")
@@ -61,9 +62,13 @@ class Manager:
         self.backend = backend
         self.reordering = bool(reordering)
         if backend == "cudd":
-            self.bdd = module.BDD()
-            self.bdd.configure(reordering=self.reordering,
-                               max_memory=max_memory or DEFAULT_MAX_MEMORY)
+            limit = max_memory or DEFAULT_MAX_MEMORY
+            # CUDD sizes its tables from the estimate at creation: dd's default (1 GiB) costs
+            # ~25 ms per manager, a quarter of a testbed plan. Small problems (``size_hint``:
+            # product states) start small; the tables grow on demand either way.
+            estimate = SMALL_MEMORY if size_hint <= SMALL_PROBLEM else LARGE_MEMORY
+            self.bdd = module.BDD(memory_estimate=min(limit, estimate), initial_cache_size=2**12)
+            self.bdd.configure(reordering=self.reordering, max_memory=limit)
             self._and_exists = module.and_exists
         else:
             self.bdd = module.BDD()

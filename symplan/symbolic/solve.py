@@ -78,7 +78,7 @@ class _Solver:
     def __init__(self, encoding, automaton, pi, cost, backend, reordering, max_memory):
         self.encoding, self.automaton, self.cost = encoding, automaton, cost
         self.clock = time.perf_counter()
-        self.mgr = Manager(backend, reordering, max_memory)
+        self.mgr = Manager(backend, reordering, max_memory, size_hint=encoding.num_states * automaton.num_states)
         self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states)
         self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
         self._lap("encode")

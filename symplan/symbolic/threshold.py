@@ -44,7 +44,7 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
                 found = (i, g, data)
                 break
             failed = i
-        if table.complete:
+        if table.complete and i == len(table.costs) - 1:
             raise Infeasible()
         bound *= 2
     hi, g_hi, data_hi = found
