@@ -130,13 +130,15 @@ def _is_memory_error(e: BaseException) -> bool:
 
 
 @contextlib.contextmanager
-def resource_guard(what: str) -> Iterator[None]:
+def resource_guard(what: str, max_memory: int | None = None) -> Iterator[None]:
     """Turn the BDD manager's out-of-memory failures inside the block into ``ResourceLimit``."""
     try:
         yield
     except (MemoryError, ValueError, RuntimeError) as e:
         if _is_memory_error(e):
+            mib = (max_memory or DEFAULT_MAX_MEMORY) / 1024**2
             raise ResourceLimit(
-                f"{what}: the BDD manager ran out of memory (raise max_memory=..., or use the explicit engine)"
+                f"{what}: the BDD manager ran out of memory (limit {mib:g} MiB); "
+                "pass a larger max_memory= or use the explicit engine"
             ) from None
         raise

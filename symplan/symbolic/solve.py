@@ -68,7 +68,7 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
         raise ModelError(f"a WeightedTS or a SystemEncoding is required, not {type(system).__name__}")
     if automaton.num_states == 0 or not automaton.initial:
         raise Infeasible("no run of the system satisfies the specification (the automaton has no initial state)")
-    with resource_guard("symbolic engine"):
+    with resource_guard("symbolic engine", max_memory):
         return _Solver(encoding, automaton, pi, cost, backend, reordering, max_memory).run()
 
 
