@@ -67,11 +67,18 @@ def _check(spec, task, lasso) -> list[str]:
 def execute(request: dict[str, Any]) -> dict[str, Any]:
     """Run one (grid, mission, engine) request; return the measured fields of its row."""
     row: dict[str, Any] = {}
-    wall0, cpu0 = time.perf_counter(), time.process_time()
     try:
+        # Imports first, outside the clock: the rows time the work, not Python's start-up.
+        import importlib
+
         from .grid_missions import mission
         from .ltl.translate import translate
 
+        importlib.import_module(f"symplan.{request['engine']}")
+    except Exception as err:
+        return {"status": "error", "message": f"{type(err).__name__}: {err}"}
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    try:
         spec, system = _build(request)
         row["system_states"] = spec.num_states
         row["build_seconds"] = time.perf_counter() - wall0

@@ -2,8 +2,9 @@
 
 A run is one (grid size, mission, engine). ``run_one`` starts ``python -m symplan._bench_worker``,
 waits for it at most ``timeout`` seconds (then kills it), and returns one row: what the worker
-measured inside (phases, sizes, cost, BDD statistics) and what the parent measured outside
-(exit, CPU seconds and peak RSS of the child from ``os.wait4``). Every run gives a row — status
+measured inside (wall and CPU seconds of the work after the imports, phases, sizes, cost, BDD
+statistics) and what the parent measured outside (exit, peak RSS and whole-process CPU of the
+child from ``os.wait4``). Every run gives a row — status
 ``ok``, ``infeasible``, ``timeout``, ``memory`` or ``error`` — none is dropped. ``run_all`` runs a
 whole table, hands each row to a callback as soon as it exists (so partial results survive a
 later failure), and checks that the engines agree on the cost wherever both finished.
@@ -32,10 +33,12 @@ ENGINES = ("symbolic", "explicit")
 
 #: Every row has these keys (``None`` where a run did not get that far); ``grid`` is N.
 ROW_FIELDS = (
-    "grid", "m", "mission", "engine", "density", "length_period", "status", "cost", "cost_run", "seconds", "cpu_seconds",
-    "peak_rss_mb", "system_states", "buchi_states", "product_states", "reachable_states", "backend",
-    "bdd_nodes", "relation_nodes", "image_ops", "tau_probes", "reordering", "cycle_length", "verified", "build_seconds", "translate_seconds", "solve_seconds", "verify_seconds",
-    "process_seconds", "agree", "message",
+    "grid", "m", "mission", "engine", "density", "length_period", "status",
+    "cost", "cost_run", "seconds", "cpu_seconds", "peak_rss_mb",
+    "system_states", "buchi_states", "product_states", "reachable_states",
+    "backend", "reordering", "bdd_nodes", "relation_nodes", "image_ops", "tau_probes",
+    "cycle_length", "verified", "build_seconds", "translate_seconds", "solve_seconds", "verify_seconds",
+    "process_seconds", "process_cpu_seconds", "agree", "message",
 )
 
 _FLOAT_FIELDS = ("seconds", "cpu_seconds", "peak_rss_mb", "build_seconds", "translate_seconds", "solve_seconds",
@@ -69,6 +72,9 @@ def validate(grids: Iterable, mission: str, engines: Iterable[str], density, tim
     from .systems.grid import grid_spec
 
     find_mission(mission)
+    engines = list(engines)
+    if not engines:
+        raise ModelError("no engine to benchmark; name symbolic, explicit or both")
     for e in engines:
         if e not in ENGINES:
             raise ModelError(f"unknown engine {e!r}; the engines are {', '.join(ENGINES)}")
@@ -146,8 +152,11 @@ def run_one(run: BenchRun) -> dict[str, Any]:
         if row["status"] == "error" and errtext:
             row["message"] += ": " + errtext.splitlines()[-1][:300]
         row["seconds"] = round(wall, 4)
-    # The child's whole-process CPU and peak RSS, measured from outside (also for killed runs).
-    row["cpu_seconds"] = round(usage.ru_utime + usage.ru_stime, 4)
+    # The child's whole-process CPU (with Python's start-up) and peak RSS, measured from outside,
+    # also for killed runs; ``cpu_seconds`` is the worker's own count of the timed work when it has one.
+    row["process_cpu_seconds"] = round(usage.ru_utime + usage.ru_stime, 4)
+    if row["cpu_seconds"] is None:
+        row["cpu_seconds"] = row["process_cpu_seconds"]
     row["peak_rss_mb"] = round(usage.ru_maxrss / 1024, 1)
     row["process_seconds"] = round(wall, 4)
     return row
