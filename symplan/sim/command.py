@@ -1,0 +1,252 @@
+"""The work behind ``symplan simulate``: load the mission, plan it, drive it, report (no printing here).
+
+``cli.py`` parses the arguments and calls ``simulate_command``, which returns the JSON document
+and the text lines; errors are raised as ``symplan.errors`` exceptions (exit codes in ``cli``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Callable
+
+from ..errors import FormatError, ModelError
+from ..numbers import decimal_text, to_fraction
+from ..result import Plan
+from .car import Car, Run
+from .failures import REMARK_5_1, FailureModel
+from .mission import SimMission, check_system, prepare
+from .recovery import recovery_policy
+from .trials import run_trials, trial_rng
+
+__all__ = ["FAIL_OPTIONS", "SimulateRequest", "simulate_command", "number"]
+
+#: ``--fail-NAME`` options and the primitive kind each sets.
+FAIL_OPTIONS = {
+    "left": "turn_left",
+    "right": "turn_right",
+    "straight": "straight",
+    "road": "follow_road",
+    "enter": "enter_lot",
+    "leave": "leave_lot",
+}
+
+
+@dataclass(frozen=True)
+class SimulateRequest:
+    """The parsed ``symplan simulate`` arguments."""
+
+    case: str | None
+    system: str | None
+    formula: str | None
+    pi: str | None
+    roads: str | None
+    plan_file: str | None
+    engine: str
+    cost: str
+    speed: Fraction | None
+    overheads: dict[str, Fraction]
+    fail: dict[str, Fraction]
+    failures_on: bool
+    recover: str
+    trials: int | None
+    seed: int
+    cycles: int
+    figure: str | None
+    snapshots: int | None
+
+
+def number(text: str, what: str) -> Fraction:
+    """Return ``text`` read exactly as a number, or raise ``ModelError`` naming ``what``."""
+    try:
+        return to_fraction(text)
+    except ValueError:
+        raise ModelError(f"{what}: {text!r} is not a number") from None
+
+
+def _show(x: Fraction | None, digits: int = 1) -> str:
+    return "-" if x is None else f"{float(x):.{digits}f}"
+
+
+def _load(req: SimulateRequest) -> tuple[SimMission, str]:
+    """Return the mission bundle and a short name for it."""
+    from ..systems.roads import load_roads
+
+    if req.case is not None:
+        from ..cases import load_missions
+
+        missions = load_missions()
+        try:
+            mission = missions.case(req.case)
+        except KeyError:
+            raise ModelError(f"no case {req.case!r} (cases: {', '.join(m.case for m in missions.cases)})") from None
+        roads = Path(req.roads) if req.roads else missions.system.parent / "roads.toml"
+        net = load_roads(roads)
+        from ..systems.json_io import load_system
+
+        check_system(net, load_system(missions.system))
+        return prepare(net, mission.formula, mission.pi), f"case {mission.case}"
+    if req.system is None or req.formula is None or req.pi is None:
+        raise ModelError("give --case X, or SYSTEM with --formula F and --pi P")
+    if req.system.endswith(".toml"):
+        net = load_roads(req.system)
+    else:
+        if req.roads is None:
+            raise ModelError(f"{req.system}: the simulator needs the road network's geometry: give --roads ROADS.toml "
+                             "(or the ROADS.toml itself as SYSTEM)")
+        from ..systems.json_io import load_system
+
+        net = load_roads(req.roads)
+        check_system(net, load_system(req.system))
+    return prepare(net, req.formula, req.pi), Path(req.system).name
+
+
+def _plan_from_file(path: str, sim: SimMission, car: Car) -> Plan:
+    """Read a plan (``symplan plan --json``'s prefix and suffix) and check it drives on the network."""
+    from ..numbers import loads
+    from ..verify import lasso_costs
+
+    try:
+        doc = loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as err:
+        raise FormatError(f"cannot read the plan: {err.strerror or err}", path) from None
+    except ValueError as err:
+        raise FormatError(f"not JSON: {err}", path) from None
+    if not isinstance(doc, dict):
+        raise FormatError("a plan is a JSON object with 'prefix' and 'suffix'", path)
+    parts = []
+    for key in ("prefix", "suffix"):
+        value = doc.get(key)
+        if not isinstance(value, list) or not all(isinstance(s, str) for s in value):
+            raise FormatError(f"{key!r} must be a list of state names", path)
+        parts.append(tuple(value))
+    prefix, suffix = parts
+    if not suffix:
+        raise FormatError("the suffix is empty", path)
+    run = prefix + suffix + suffix[:1]
+    try:
+        car.table.path(run)
+    except ModelError as err:
+        raise ModelError(f"{path}: the plan is not a path of the road network: {err}") from None
+    initial = sim.system.names[sim.system.initial]
+    if run[0] != initial:
+        raise ModelError(f"{path}: the plan starts at {run[0]!r}, not at the initial state {initial!r}")
+    index = sim.system.index
+    cost, cost_run = lasso_costs(sim.system, [index(s) for s in prefix], [index(s) for s in suffix], sim.pi)
+    if cost is None:
+        raise ModelError(f"{path}: pi never holds on the plan's suffix: there is no time between uploads")
+    return Plan(prefix, suffix, cost, cost_run, str(doc.get("cost_mode", "suffix")), "file", None,
+                sim.automaton.num_states, sim.system.num_states * sim.automaton.num_states, 0, {})
+
+
+def _failures(req: SimulateRequest) -> FailureModel | None:
+    if not (req.failures_on or req.fail or req.trials is not None):
+        return None
+    return FailureModel({**REMARK_5_1, **req.fail})
+
+
+def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lambda _m: None
+                     ) -> tuple[dict[str, Any], list[str]]:
+    """Run ``symplan simulate``; return its JSON document and its text lines."""
+    if req.cycles < 1:
+        raise ModelError(f"--cycles must be at least 1, not {req.cycles}")
+    if req.trials is not None and req.trials < 1:
+        raise ModelError(f"--trials must be at least 1, not {req.trials}")
+    failures = _failures(req)  # bad probabilities are reported before any planning
+    sim, name = _load(req)
+    car = Car(sim.net, speed=req.speed, overheads=req.overheads)
+    if req.plan_file is not None:
+        plan = _plan_from_file(req.plan_file, sim, car)
+    else:
+        plan = sim.plan(engine=req.engine, cost=req.cost)
+    policy = recovery_policy(req.recover, system=sim.system, automaton=sim.automaton, pi=sim.pi,
+                             engine=req.engine, cost=req.cost)
+    unit = sim.net.unit
+    speed = car.timing.speed
+    head = {
+        "status": "ok",
+        "mission": name,
+        "formula": str(sim.formula),
+        "pi": str(sim.pi),
+        "engine": plan.engine,
+        "cost": plan.cost,
+        "unit": unit,
+        "cost_m": round(float(plan.cost * sim.net.metres_per_unit), 4),
+        "speed_m_per_s": speed,
+        "overheads_seconds": dict(car.timing.overheads),
+        "failure_probabilities": dict(failures.probabilities) if failures else {},
+        "prefix": list(plan.prefix),
+        "suffix": list(plan.suffix),
+    }
+    cost_text = decimal_text(plan.cost) or str(plan.cost)
+    lines = [f"{name}: plan cost {cost_text} {unit} ({float(plan.cost * sim.net.metres_per_unit):.2f} m), "
+             f"engine {plan.engine}; car at {float(speed) * 100:.3f} cm/s"]
+    if req.trials is not None:
+        progress(f"{name}: {req.trials} trials, recovery {policy.name}")
+        report = run_trials(car, sim, plan, trials=req.trials, seed=req.seed, failures=failures,
+                            recovery=policy, cycles=req.cycles)
+        doc = {**head, **report.to_json()}
+        lines += [
+            f"{report.trials} trials (seed {req.seed}, {req.cycles} cycles each, recovery {policy.name}): "
+            f"kept {report.kept}, violations {report.violations}, stuck {report.stuck}; "
+            f"failures {report.failures}, replans {report.replans}",
+            f"max time between uploads: planned {_show(report.planned_gap)} s; observed over kept trials: "
+            f"worst {_show(report.worst_max_gap)} s, median {_show(report.median_max_gap)} s",
+        ]
+        shown = next((r.trial for r in report.rows if not r.kept), 0)
+        if req.figure:
+            run = car.drive(plan, sim.pi, monitor=sim.monitor, failures=failures, rng=trial_rng(req.seed, shown),
+                            recovery=policy, cycles=req.cycles)
+            lines += _figures(req, sim, car, plan, run, f"{name}, trial {shown}")
+        return doc, lines
+    run = car.drive(plan, sim.pi, monitor=sim.monitor, failures=failures,
+                    rng=trial_rng(req.seed, 0) if failures else None, recovery=policy, cycles=req.cycles)
+    doc = {**head, **run.to_json()}
+    lines += _run_lines(run, req.cycles)
+    if req.figure:
+        lines += _figures(req, sim, car, plan, run, name)
+    return doc, lines
+
+
+def _run_lines(run: Run, cycles: int) -> list[str]:
+    lines = [
+        f"max time between uploads (steady state, {cycles} cycles): planned {_show(run.planned_gap)} s, "
+        f"measured {_show(run.max_gap)} s; {len(run.upload_times)} uploads in {float(run.duration):.0f} s",
+    ]
+    if run.kept:
+        lines.append("monitor: no violation (the mission can still be satisfied at the end of the run)")
+    elif run.violation_step is not None:
+        ev = next(e for e in run.events if e.violation)
+        lines.append(f"monitor: violation inevitable at step {run.violation_step} (state {ev.state}, t {float(ev.t):.1f} s)")
+    else:
+        lines.append(f"stuck: {run.stuck}")
+    lines.append(f"failures {run.failures}, replans {run.replans} (recovery {run.recovery})")
+    lines.append(f"{'t (s)':>9}  {'step':>4}  {'state':<8} {'primitive':<12} props")
+    for ev in run.events[:40]:
+        note = ""
+        if ev.failed:
+            note = f"  FAILED (meant {ev.intended})" + (", delay" if ev.delay else "")
+        if ev.replanned:
+            note += "  replanned"
+        if ev.violation:
+            note += "  VIOLATION"
+        lines.append(f"{float(ev.t):>9.1f}  {ev.step:>4}  {ev.state:<8} {ev.primitive or '-':<12} "
+                     f"{' '.join(sorted(ev.props))}{' [upload]' if ev.upload else ''}{note}")
+    if len(run.events) > 40:
+        lines.append(f"... {len(run.events) - 40} more events (--json for the whole log)")
+    return lines
+
+
+def _figures(req: SimulateRequest, sim: SimMission, car: Car, plan: Plan, run: Run, title: str) -> list[str]:
+    from ..ltl.syntax import evaluate
+    from ..pictures.runs import save_gap_plot, save_run_snapshots
+
+    labels = {st.name: st.props for st in sim.net.states}
+    per_cycle = sum(evaluate(sim.pi, labels[s]) for s in plan.suffix)
+    count = req.snapshots if req.snapshots is not None else min(max(per_cycle, 1), 12)
+    target = Path(req.figure)
+    gaps = target.with_name(target.stem + "-gaps" + (target.suffix or ".png"))
+    n = save_run_snapshots(sim.net, car, run, target, count=count, title=title)
+    save_gap_plot(run, gaps, title=f"{title}: time since the last upload")
+    return [f"figures: {target} ({n} snapshots), {gaps}"]
