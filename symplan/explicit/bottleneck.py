@@ -26,6 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, dijkstra
 
+from .arrays import unique_sorted
 from .shortest_paths import Segments, path_to
 
 __all__ = ["SCycle", "min_bottleneck_cycle", "min_run_bottleneck", "min_lex_bottleneck"]
@@ -72,7 +73,7 @@ def _smallest_feasible(candidates: np.ndarray, feasible) -> int | None:
 
 
 def _candidates(seg: Segments, at_least: int = 0) -> np.ndarray:
-    values = np.unique(np.concatenate([seg.c0, seg.c1]))
+    values = unique_sorted(np.concatenate([seg.c0, seg.c1]))
     return values[values >= at_least]
 
 

@@ -38,11 +38,12 @@ in H_b from Start}: the lead-in's segments are ≤ b, the cycle's are ≤ C* ≤
 inclusions as for **run** prove it. Both searches are monotone in b, so ``bottleneck`` binary
 searches b over the segment costs.
 
-Pruning. A Dijkstra with ``limit = L`` yields every segment of cost ≤ L exactly (longer ones
-may be missing). If the optimum found on those segments is ≤ L it is the true optimum (the true
-optimal plan uses only segments ≤ its value, all present); otherwise L grows ×4 until it covers
-every simple path. On road grids the optimum is local, so this avoids exploring the product from
-every S-state.
+Pruning. A segment search with ``limit = L`` yields every segment of cost ≤ L exactly (longer
+ones may be missing). If the optimum found on those segments is ≤ L it is the true optimum (the
+true optimal plan uses only segments ≤ its value, all present); otherwise L grows (×2 for the
+resumable layered search, ×4 for per-source Dijkstra, never beyond a value already found, which
+bounds the optimum) until it covers every simple path. L starts at twice the largest weight. On
+road grids the optimum is local, so this avoids exploring the product from every S-state.
 
 Assembly: expand each S-edge into a concrete minimum segment by predecessors (the F-segment
 in layer 1), concatenate into the product cycle, add the prefix, and project to T. C and C′ are
@@ -110,20 +111,22 @@ def _has_fair_cycle(prod: Product) -> bool:
     return bool((inner & has_f & has_s).any())
 
 
-def _first_pi(prod: Product, graph: SegmentGraph) -> tuple[np.ndarray, np.ndarray, list[list[int]]]:
-    """Return the S-indices a run can first meet, the time to get there, and the lead paths."""
+def _first_pi(prod: Product, graph: SegmentGraph):
+    """Return the S-indices a run can first meet, the time to get there, and a lead-path maker."""
     init = prod.initial
-    if prod.pi[init].all():  # every initial state carries π (they share q0)
-        return graph.s_index[init], np.zeros(len(init)), [[int(v)] for v in init]
+    if prod.pi[init].all():  # every initial state carries π (they share q0): no lead at all
+        starts = graph.s_index[init]
+        return starts, np.zeros(len(init)), lambda s: [int(init[int(np.flatnonzero(starts == s)[0])])]
     roots = 2 * init + prod.accepting[init].astype(np.int64)
     dist, pred = shortest_path_tree(graph.matrix, roots)
     both = np.minimum(dist[graph.sink0], dist[graph.sink1])
     starts = np.flatnonzero(np.isfinite(both))
-    paths = []
-    for s in starts:
+
+    def lead(s: int) -> list[int]:
         node = graph.sink0[s] if dist[graph.sink0[s]] <= dist[graph.sink1[s]] else graph.sink1[s]
-        paths.append([graph.vertex_of(x) for x in path_to(pred, int(node))])
-    return starts, both[starts], paths
+        return [graph.vertex_of(x) for x in path_to(pred, int(node))]
+
+    return starts, both[starts], lead
 
 
 class _Expander:
@@ -205,7 +208,11 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
             plan = min_lex_bottleneck(seg, graph.ns, starts, start_cost)
         if (plan is not None and plan.value <= lim) or lim == np.inf:
             break
-        limit *= 4
+        # the layered search resumes, so small steps are cheap; a plan found above the limit
+        # bounds the optimum, so the next round never needs to look further than its value
+        limit *= 2 if layered is not None else 4
+        if plan is not None:
+            limit = min(limit, float(plan.value))
     backend = "numpy" if layered is not None else "scipy"
     seconds["search"] = time.perf_counter() - t
     if plan is None:
@@ -249,9 +256,7 @@ def _assemble(prod: Product, graph: SegmentGraph, plan: SCycle, limit: float, co
         j = int(np.argmin(dist[cycle]))  # nearest cycle state, first on the cycle among equals
         prefix = path_to(pred, cycle[j])[:-1]
         return prefix, cycle[j:] + cycle[:j]
-    first = plan.lead[0]
-    lead = leads[int(np.flatnonzero(starts == first)[0])][:-1]
-    return lead + ex.walk(plan.lead), cycle
+    return leads(plan.lead[0])[:-1] + ex.walk(plan.lead), cycle
 
 
 def _tuck(prefix: list[int], cycle: list[int]) -> tuple[list[int], list[int]]:

@@ -19,6 +19,7 @@ import numpy as np
 from ..automata.buchi import Buchi
 from ..ltl.syntax import FALSE, Formula, evaluate
 from ..systems.ts import WeightedTS
+from .arrays import expand_rows, unique_sorted
 
 __all__ = ["Product", "build_product"]
 
@@ -84,12 +85,8 @@ def _automaton_table(automaton: Buchi, letters: list[frozenset[str]]) -> tuple[n
     return indptr, dst
 
 
-def _expand(starts: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For rows with CSR ``starts``/``counts``, return (row of each item, flat item index)."""
-    total = int(counts.sum())
-    rows = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    offsets = np.arange(total, dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
-    return rows, np.repeat(starts, counts) + offsets
+
+
 
 
 def build_product(system: WeightedTS, automaton: Buchi, pi: Formula) -> Product:
@@ -112,17 +109,17 @@ def build_product(system: WeightedTS, automaton: Buchi, pi: Formula) -> Product:
     while len(frontier):
         q, b = np.divmod(frontier, k)
         # join with the system edges of q ...
-        row, edge = _expand(q_indptr[q], q_deg[q])
+        row, edge = expand_rows(q_indptr[q], q_deg[q])
         key = cls[q[row]] * k + b[row]
         # ... then with the automaton successors of (L(q), b)
-        row2, succ = _expand(t_indptr[key], t_deg[key])
+        row2, succ = expand_rows(t_indptr[key], t_deg[key])
         edge = edge[row2]
         src = frontier[row[row2]]
         dst = dst_q[edge] * k + t_dst[succ]
         e_src.append(src)
         e_dst.append(dst)
         e_w.append(w_q[edge])
-        new = np.unique(dst[~visited[dst]])
+        new = unique_sorted(dst[~visited[dst]])
         visited[new] = True
         frontier = new
 

@@ -31,6 +31,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import dijkstra
 
 from ..errors import ResourceLimit
+from .arrays import expand_rows, first_of_each, unique_sorted
 from .product import Product
 
 __all__ = ["SegmentGraph", "Segments", "LayeredSearch", "TooLarge", "shortest_path_tree", "path_to"]
@@ -173,6 +174,7 @@ class LayeredSearch:
         self.deg = np.diff(self.indptr)
         self.targets = m.indices.astype(np.int64)
         self.weights = m.data.astype(np.int64)
+        self.distinct = [int(x) for x in unique_sorted(self.weights)]
         self.size = graph.size
         self.sink_base = 2 * graph.n
         self.max_pairs, self.max_layers = max_pairs, max_layers
@@ -190,7 +192,7 @@ class LayeredSearch:
         size, base = self.size, self.sink_base
         while self.heap and self.heap[0] <= limit:
             cost = heapq.heappop(self.heap)
-            keys = np.unique(np.concatenate(self.pending.pop(cost)))
+            keys = unique_sorted(np.concatenate(self.pending.pop(cost)))
             keys = keys[~self.settled.contains(keys)]
             if not len(keys):
                 continue
@@ -204,13 +206,19 @@ class LayeredSearch:
                 self.sink_keys.append(keys[sink])
                 self.sink_costs.append(np.full(int(sink.sum()), cost, dtype=np.int64))
             keys, node = keys[~sink], node[~sink]
-            rows, edge = _expand(self.indptr[node], self.deg[node])
+            rows, edge = expand_rows(self.indptr[node], self.deg[node])
             new_keys = (keys - node)[rows] + self.targets[edge]
-            new_costs = cost + self.weights[edge]
-            order = np.argsort(new_costs, kind="stable")
-            new_keys, new_costs = new_keys[order], new_costs[order]
-            values, starts = np.unique(new_costs, return_index=True)
-            for value, part in zip(values.tolist(), np.split(new_keys, starts[1:])):
+            w = self.weights[edge]
+            if len(self.distinct) <= 16:  # few distinct weights (road grids): one mask each
+                parts = [(cost + x, new_keys[w == x]) for x in self.distinct]
+            else:
+                order = np.argsort(w)
+                w, new_keys = w[order], new_keys[order]
+                cut = np.flatnonzero(np.diff(w)) + 1
+                parts = [(cost + int(x[0]), k) for x, k in zip(np.split(w, cut), np.split(new_keys, cut))]
+            for value, part in parts:
+                if not len(part):
+                    continue
                 bucket = self.pending.get(value)
                 if bucket is None:
                     self.pending[value] = bucket = []
@@ -225,17 +233,15 @@ class LayeredSearch:
         costs = np.concatenate(self.sink_costs or none)  # settled in increasing cost
         src, node = np.divmod(keys, size)
         t, layer = np.divmod(node - base, 2)
-        _, first = np.unique(src * g.ns + t, return_index=True)  # the cheaper layer comes first
+        first = first_of_each(src * g.ns + t)  # settled by cost: the cheaper layer comes first
         one = layer == 1
         return Segments(src[first], t[first], costs[first], src[one], t[one], costs[one])
 
 
-def _expand(starts: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For rows with CSR ``starts``/``counts``, return (row of each item, flat item index)."""
-    total = int(counts.sum())
-    rows = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    offsets = np.arange(total, dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
-    return rows, np.repeat(starts, counts) + offsets
+
+
+
+
 
 
 def shortest_path_tree(matrix, sources, limit: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
