@@ -49,7 +49,10 @@ def size(f: Formula) -> int:
 
 
 def nnf(f: Formula) -> Formula:
-    """Return the negation normal form of ``f`` (see the module docstring for the node set)."""
+    """Return the negation normal form of ``f`` (see the module docstring for the node set).
+
+    And/Or are built with ``conj``/``disj``, so constants fold and ``a & !a`` becomes false.
+    """
     return _Nnf().convert(f, False)
 
 
