@@ -93,10 +93,10 @@ class GridEncoding(SystemEncoding):
         x1, y1, h1 = self._vecs(layout, "nxt")
         same_x, same_y = x1.eq(x), y1.eq(y)
         moves = {  # direction -> (x', y') from (x, y), and whether the road is horizontal
-            0: (_plus_one(x, x1) & x1.lt_const(spec.n) & same_y, True),
-            1: (_plus_one(y, y1) & y1.lt_const(spec.m) & same_x, False),
-            2: (_plus_one(x1, x) & same_y, True),
-            3: (_plus_one(y1, y) & same_x, False),
+            0: (x1.eq_plus(x, 1) & x1.lt_const(spec.n) & same_y, True),
+            1: (y1.eq_plus(y, 1) & y1.lt_const(spec.m) & same_x, False),
+            2: (x1.eq_plus(x, -1) & same_y, True),
+            3: (y1.eq_plus(y, -1) & same_x, False),
         }
         relations: dict[int, Any] = {}
         for w in sorted(set(spec.row_lengths) | set(spec.col_lengths)):
@@ -131,22 +131,6 @@ class GridEncoding(SystemEncoding):
             return tuple(Vec(layout.bdd, layout.field_bits(f, copy)) for f in ("x", "y", "h"))
         xb, yb = layout.field_bits("x", copy), layout.field_bits("y", copy)  # most significant first
         return Vec(layout.bdd, xb[1:]), Vec(layout.bdd, yb[1:]), Vec(layout.bdd, (yb[0], xb[0]))
-
-
-def _plus_one(a: Vec, b: Vec):
-    """Return ``b == a + 1`` (false where ``a`` is all ones: no wrap-around); same widths.
-
-    For the lowest 0-bit k of a: bits below k are 1 in a and 0 in b, bit k is 0 in a and 1 in b,
-    and the bits above are equal.
-    """
-    bdd = a.bdd
-    ab, bb = a.bits[::-1], b.bits[::-1]  # least significant first
-    u, below = bdd.false, bdd.true
-    for k in range(len(ab)):
-        ak, bk = bdd.var(ab[k]), bdd.var(bb[k])
-        u |= below & ~ak & bk & Vec(bdd, a.bits[: len(ab) - 1 - k]).eq(Vec(bdd, b.bits[: len(bb) - 1 - k]))
-        below &= ak & ~bk
-    return u
 
 
 def _low_bits(v: Vec, low: int, value: int):
