@@ -364,13 +364,15 @@ def reverse_reduce(g: Graph) -> Graph:
     return quotient(g, [renumber[c] for c in cls])
 
 
-def simulation_reduce(g: Graph, rounds: int = 4) -> Graph:
-    """Alternate direct and reverse simulation reductions and trimming until nothing changes."""
+def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True) -> Graph:
+    """Alternate direct (and, if ``reverse``, reverse) simulation reductions and trimming until
+    nothing changes."""
     g = trim(merge_parallel(g))
     for _ in range(rounds):
         before = (g.num_states, len(g.edges))
         g = trim(direct_reduce(g))
-        g = trim(reverse_reduce(g))
+        if reverse:
+            g = trim(reverse_reduce(g))
         if (g.num_states, len(g.edges)) == before:
             break
     return g

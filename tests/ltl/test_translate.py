@@ -146,3 +146,23 @@ def test_same_formula_same_automaton():
 
 def test_ap_is_the_formulas_propositions():
     assert translate("G(a -> F b) & X (c | !c)").ap == {"a", "b", "c"}
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_recurrences_of_temporal_formulas(seed):
+    # G F φ with φ temporal takes the translator's own recurrence states; G splits over ∧.
+    from symplan.ltl.syntax import And, Finally, Globally
+
+    rng = random.Random(500 + seed)
+    for _ in range(20):
+        names = ("a", "b", "c")[: rng.randint(2, 3)]
+        phi, chi = random_formula(rng, names, 3), random_formula(rng, names, 2)
+        f = And((Globally(Finally(phi)), Globally(And((Finally(chi), phi)))))
+        check_language(f, list(names), rng, 30, seed)
+
+
+def test_conjunction_of_recurrences_is_minimal():
+    # GF p1 & … & GF pn needs n + 1 states (Cichoń, Czubak, Jasiński 2009).
+    for n in range(1, 6):
+        f = " & ".join(f"GF p{i}" for i in range(n))
+        assert translate(f).num_states == n + 1

@@ -17,12 +17,34 @@ from __future__ import annotations
 from ...automata.buchi import Buchi
 from ...automata.reduce import Graph, new_manager, simulation_reduce, to_buchi
 from ..normal import nnf, simplify as simplify_ltl
-from ..syntax import Formula, props
+from ..syntax import And, Formula, Globally, conj, props
 from .alternating import build_alternating
 from .degeneralize import degeneralize_best
 from .generalized import build_generalized
 
 __all__ = ["translate"]
+
+
+def split_globally(f: Formula) -> Formula:
+    """Rewrite G(a ∧ b) to G a ∧ G b everywhere, so each G F φ is a state of its own."""
+    kids = f.children()
+    if not kids:
+        return f
+    if isinstance(f, Globally):
+        arg = split_globally(f.arg)
+        if isinstance(arg, And):
+            return conj(*(split_globally(Globally(a)) for a in arg.args))
+        return Globally(arg)
+    new = tuple(split_globally(k) for k in kids)
+    if new == kids:
+        return f
+    if isinstance(f, And):
+        return conj(*new)
+    from ..syntax import Or, disj
+
+    if isinstance(f, Or):
+        return disj(*new)
+    return type(f)(*new)
 
 
 def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool = True) -> Buchi:
@@ -41,10 +63,12 @@ def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool 
     f = nnf(formula)
     if simplify:
         f = nnf(simplify_ltl(f))
+    f = split_globally(f)
     bdd = new_manager(ap)
     vwaa = build_alternating(f, ap, bdd, max_states)
     gba = build_generalized(vwaa, max_states)
     g = Graph(bdd, ap, len(gba.states), gba.initial, gba.edges, gba.num_marks, None)
-    g = simulation_reduce(g)
+    # Reverse simulation pays on the Büchi automaton, hardly on the generalized one.
+    g = simulation_reduce(g, reverse=False)
     g = degeneralize_best(g, max_states, simulation_reduce)
     return to_buchi(g)

@@ -4,8 +4,14 @@ Gastin & Oddoux (CAV 2001), section 2. The states are the subformulas that are n
 conjunction, a disjunction nor a constant; a transition is a pair (label, set of successor
 states) read as "on a letter of the label, all these states must accept the rest of the word".
 Labels are BDDs over the propositions; sets of states are bit masks over state indices. The
-final (co-Büchi) states are the until-like subformulas (``U``, ``F``, ``M``): a run accepts
-when no branch stays in one forever.
+final states are the until-like subformulas (``U``, ``F``, ``M``): a run accepts when no
+branch stays in one forever, i.e. every branch in a final state eventually takes one of its
+"good" transitions (those that leave it).
+
+One addition to Gastin & Oddoux, after Babiak et al. (TACAS 2012, LTL3BA): a state ``G F φ`` is
+final too, with its good transitions the ones that start an obligation φ; its branch accepts
+when it takes them infinitely often. ``G F a`` then needs one state and no companion ``F a``
+state, so ``GF p1 ∧ … ∧ GF pn`` has a one-state generalized automaton instead of 2^n states.
 
 Every transition list is kept pruned (Gastin & Oddoux's simplification, done on letters rather
 than on cubes): one label per successor set, and a letter is dropped from (a, e) when some
@@ -23,9 +29,13 @@ from ..syntax import (
     WeakUntil,
 )
 
-__all__ = ["Alternating", "Transition", "build_alternating", "too_many_states", "prune", "product"]
+__all__ = [
+    "Alternating", "Transition", "StateTransition", "build_alternating", "too_many_states",
+    "prune", "product",
+]
 
 Transition = tuple[Any, int]  # (label BDD, mask of successor states)
+StateTransition = tuple[Any, int, bool]  # (label, successors, good for the state's acceptance)
 
 
 def too_many_states(limit: int) -> ResourceLimit:
@@ -37,15 +47,16 @@ def too_many_states(limit: int) -> ResourceLimit:
 class Alternating:
     """A very weak alternating automaton over the letters of ``ap`` (BDD manager ``bdd``).
 
-    ``delta[q]`` are the transitions of state ``q`` (formula ``states[q]``); ``initial`` is the
-    formula in disjunctive normal form over states (one mask per disjunct); ``final`` is the
-    mask of the co-Büchi states.
+    ``delta[q]`` are the transitions ``(label, successors, good)`` of state ``q`` (formula
+    ``states[q]``); ``initial`` is the formula in disjunctive normal form over states (one
+    mask per disjunct); ``final`` is the mask of the states whose branches must take good
+    transitions infinitely often (``good`` is False for every transition of the others).
     """
 
     bdd: Any
     ap: tuple[str, ...]
     states: tuple[Formula, ...]
-    delta: tuple[tuple[Transition, ...], ...]
+    delta: tuple[tuple[StateTransition, ...], ...]
     initial: tuple[int, ...]
     final: int
 
@@ -69,6 +80,26 @@ def prune(bdd, ts: list[Transition]) -> list[Transition]:
     return out
 
 
+def prune_state(bdd, ts: list[StateTransition]) -> list[StateTransition]:
+    """Prune a state's transitions: a good transition is never worse than a bad one."""
+    groups: dict[tuple[int, bool], Any] = {}
+    for a, e, good in ts:
+        key = (e, good)
+        groups[key] = groups[key] | a if key in groups else a
+    items = [(a, e, good) for (e, good), a in groups.items() if a != bdd.false]
+    out = []
+    for a, e, good in items:
+        better = bdd.false
+        for a2, e2, good2 in items:
+            if (e2, good2) != (e, good) and e2 & ~e == 0 and (good2 or not good):
+                better |= a2
+        if better != bdd.false:
+            a &= ~better
+        if a != bdd.false:
+            out.append((a, e, good))
+    return out
+
+
 def product(bdd, xs: list[Transition], ys: list[Transition]) -> list[Transition]:
     """Return the pruned pairwise conjunctions of two transition lists."""
     out = []
@@ -88,7 +119,7 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
     """
     index: dict[Formula, int] = {}
     states: list[Formula] = []
-    delta: list[list[Transition]] = []
+    delta: list[list[StateTransition]] = []
     final = 0
     top = [(bdd.true, 0)]
 
@@ -102,10 +133,22 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
             raise too_many_states(max_states)
         states.append(g)
         delta.append([])
-        if isinstance(g, (Until, Finally, StrongRelease)):
-            final |= 1 << q
-        delta[q] = body(g, 1 << q)
+        bit = 1 << q
+        if _recurrence(g) is not None:
+            final |= bit
+            delta[q] = recurrence(g, bit)
+        elif isinstance(g, (Until, Finally, StrongRelease)):
+            final |= bit
+            delta[q] = prune_state(bdd, [(a, e, not e & bit) for a, e in body(g, bit)])
+        else:
+            delta[q] = [(a, e, False) for a, e in body(g, bit)]
         return q
+
+    def recurrence(g: Formula, bit: int) -> list[StateTransition]:
+        # G F φ: start an obligation φ now (good) or postpone (bad); either way stay.
+        loop = [(bdd.true, bit)]
+        start = product(bdd, trans(_recurrence(g)), loop)
+        return prune_state(bdd, [(a, e, True) for a, e in start] + [(bdd.true, bit, False)])
 
     def bar(g: Formula) -> list[Transition]:
         # The formula as a DNF over states: what X g asks of the next position.
@@ -136,7 +179,7 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
             return acc
         if isinstance(g, Or):
             return prune(bdd, [t for a in g.args for t in trans(a)])
-        return delta[state(g)]
+        return prune(bdd, [(a, e) for a, e, _ in delta[state(g)]])
 
     def body(g: Formula, bit: int) -> list[Transition]:
         loop = [(bdd.true, bit)]
@@ -167,3 +210,10 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
         initial=initial,
         final=final,
     )
+
+
+def _recurrence(g: Formula) -> Formula | None:
+    """Return φ when ``g`` is ``G F φ``, else None."""
+    if isinstance(g, Globally) and isinstance(g.arg, Finally):
+        return g.arg.arg
+    return None

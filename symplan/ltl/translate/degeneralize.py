@@ -22,6 +22,8 @@ from typing import Callable, Sequence
 from ...automata.reduce import Graph, scc_info, trim
 from .alternating import too_many_states
 
+_SEARCH_BUDGET = 4000  # edges × marks beyond which the mark order is not searched
+
 __all__ = ["degeneralize", "degeneralize_best", "drop_implied_marks", "reorder_marks"]
 
 
@@ -119,7 +121,9 @@ def _candidates(g: Graph, max_states: int, limit: int = 120) -> list[tuple[tuple
         return trim(degeneralize(reorder_marks(g, order), max_states, enter)).num_states
 
     orders: list[tuple[int, ...]]
-    if n <= 5:
+    if len(g.edges) * n > _SEARCH_BUDGET:
+        orders = [tuple(range(n))]  # too large to search: the natural order, both policies
+    elif n <= 5:
         orders = list(permutations(range(n)))
     else:
         # Too many orders: insert the marks one by one where the partial order is smallest.

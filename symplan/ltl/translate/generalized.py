@@ -2,8 +2,9 @@
 
 Gastin & Oddoux (CAV 2001), section 3. A state is a set of alternating states (a mask), read
 as their conjunction; its transitions are the products of one transition per member. There is
-one acceptance mark per final (until-like) alternating state f: a transition (a, e) carries it
-when f ∉ e, or when f has a transition (a', e') with a ⇒ a', e' ⊆ e and f ∉ e'.
+one acceptance mark per final alternating state f: a transition (a, e) carries it when f ∉ e,
+or when f has a good transition (a', e') with a ⇒ a' and e' ⊆ e (for an until, the good
+transitions are those with f ∉ e').
 
 Products are built one member at a time and pruned as they grow (Gastin & Oddoux's
 simplification of the generalized automaton, on letters): one label per (target, marks), and a
@@ -21,6 +22,7 @@ from .alternating import Alternating, too_many_states
 __all__ = ["Generalized", "build_generalized", "transitions"]
 
 MarkedTransition = tuple[Any, int, int]  # (label BDD, target mask, mark mask over final states)
+_PRUNE_LIMIT = 300
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,8 @@ def _prune(bdd, ts: list[MarkedTransition]) -> list[MarkedTransition]:
         key = (e, m)
         groups[key] = groups[key] | a if key in groups else a
     items = [(a, e, m) for (e, m), a in groups.items() if a != bdd.false]
+    if len(items) > _PRUNE_LIMIT:
+        return items  # pruning is quadratic; past this size it costs more than it saves
     out = []
     for a, e, m in items:
         better = bdd.false
@@ -74,15 +78,15 @@ def transitions(vwaa: Alternating, mask: int) -> list[MarkedTransition]:
         is_final = vwaa.final & bit
         grown = []
         for a, e, m in partial:
-            for b, f in vwaa.delta[q]:
+            for b, f, good in vwaa.delta[q]:
                 c = a & b
                 if c != bdd.false:
-                    grown.append((c, e | f, m | bit if is_final and not f & bit else m))
+                    grown.append((c, e | f, m | bit if is_final and good else m))
         partial = _prune(bdd, grown)
         if not partial:
             return []
     # Gastin & Oddoux's marks: f is fulfilled when absent from the target, or on the letters
-    # where one of f's own transitions that leaves f is implied (whichever member chose).
+    # where one of f's own good transitions is implied (whichever member chose).
     pieces = [(a, e, m | (vwaa.final & ~e)) for a, e, m in partial]
     for f in _members(vwaa.final & mask):
         split = []
@@ -91,8 +95,8 @@ def transitions(vwaa: Alternating, mask: int) -> list[MarkedTransition]:
                 split.append((a, e, m))
                 continue
             ok = bdd.false
-            for f_a, f_e in vwaa.delta[f]:
-                if f_e & ~e == 0 and not f_e >> f & 1:
+            for f_a, f_e, f_good in vwaa.delta[f]:
+                if f_good and f_e & ~e == 0:
                     ok |= f_a
             yes, no = a & ok, a & ~ok
             if yes != bdd.false:
