@@ -17,17 +17,15 @@ __all__ = ["draw_network", "save_network_picture"]
 _GATHER, _UPLOAD, _OTHER = "#4a9a4a", "#f2c94c", "#bbbbbb"  # the paper's green, yellow; grey
 
 
-def _pyplot():
+def _figure_class():
+    # A bare Figure, not pyplot: no global backend switched, no window, safe in notebooks.
     try:
-        import matplotlib
-
-        matplotlib.use("Agg")  # files, never a window: this runs in terminals and tests
-        import matplotlib.pyplot as plt
+        from matplotlib.figure import Figure
     except ImportError:
         raise SymplanError(
             "drawing needs matplotlib, which is not installed (pip install 'symplan[plot]')"
         ) from None
-    return plt
+    return Figure
 
 
 def _lot_colour(props: frozenset[str], name: str) -> str:
@@ -46,9 +44,10 @@ def draw_network(net: RoadNetwork, *, run: Sequence[str] = (), ax: Any = None,
     lots are squares shaded green (gather: named ``g…`` or with prop ``gather``) or yellow
     (upload); ``state_names`` also labels every state of the compiled system.
     """
-    plt = _pyplot()
+    figure = _figure_class()
     if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 6.5))
+        fig = figure(figsize=(8, 6.5))
+        ax = fig.subplots()
     else:
         fig = ax.figure
     for road in net.roads:
@@ -96,11 +95,10 @@ def draw_network(net: RoadNetwork, *, run: Sequence[str] = (), ax: Any = None,
 
 def save_network_picture(net: RoadNetwork, path: str | Path, **options: Any) -> None:
     """Draw ``net`` (``draw_network`` options) and write the picture to ``path`` (PNG, SVG, PDF…)."""
-    plt = _pyplot()
     fig = draw_network(net, **options)
     try:
         fig.savefig(path, dpi=130, bbox_inches="tight")
     except OSError as err:
         raise SymplanError(f"{path}: cannot write the picture: {err.strerror or err}") from None
-    finally:
-        plt.close(fig)
+    except ValueError as err:  # an extension matplotlib cannot write
+        raise SymplanError(f"{path}: {err}") from None

@@ -271,7 +271,8 @@ def test_cli_show_draws_a_png(tmp_path, capsys):
 def test_show_without_matplotlib_says_so(monkeypatch, testbed, tmp_path):
     from symplan.pictures.network import save_network_picture
 
-    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib -> ImportError
+    for name in ("matplotlib", "matplotlib.figure"):  # importing them now raises ImportError
+        monkeypatch.setitem(sys.modules, name, None)
     with pytest.raises(SymplanError, match="matplotlib"):
         save_network_picture(testbed[0], tmp_path / "x.png")
 
