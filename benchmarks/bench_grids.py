@@ -111,23 +111,26 @@ def plot(rows: list[dict], title: str, path: Path) -> bool:
         import matplotlib.pyplot as plt
     except ImportError:
         return False
-    fig, (ax_t, ax_m) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for engine, style in (("symbolic", "o-"), ("explicit", "s--")):
-        pts = sorted((4 * r["grid"] ** 2, r["seconds"], r["peak_rss_mb"]) for r in rows
+    fig, (ax_t, ax_m) = plt.subplots(1, 2, figsize=(11, 4.4))
+    for engine, marker, color in (("symbolic", "o", "tab:blue"), ("explicit", "s", "tab:orange")):
+        pts = sorted((4 * r["grid"] ** 2, r["seconds"], r["cpu_seconds"], r["peak_rss_mb"]) for r in rows
                      if r["engine"] == engine and r["status"] == "ok")
         if pts:
-            ax_t.loglog([p[0] for p in pts], [p[1] for p in pts], style, label=engine)
-            ax_m.loglog([p[0] for p in pts], [p[2] for p in pts], style, label=engine)
-        dead = [(4 * r["grid"] ** 2, r["status"]) for r in rows
-                if r["engine"] == engine and r["status"] in ("timeout", "memory") and not r.get("message", "").startswith("not run")]
-        for x, status in dead:
-            ax_t.axvline(x, color="grey", lw=0.6, ls=":")
-            ax_t.annotate(f"{engine} {status}", (x, ax_t.get_ylim()[1] if pts else 1), fontsize=7, rotation=90, va="top")
-    ax_t.set(xlabel="system states (4·N²)", ylabel="wall seconds", title=f"time — {title}")
-    ax_m.set(xlabel="system states (4·N²)", ylabel="peak RSS (MB)", title=f"memory — {title}")
+            xs = [p[0] for p in pts]
+            ax_t.loglog(xs, [p[1] for p in pts], marker=marker, color=color, label=f"{engine} (wall)")
+            ax_t.loglog(xs, [p[2] for p in pts], marker=marker, color=color, ls=":", mfc="none", label=f"{engine} (CPU)")
+            ax_m.loglog(xs, [p[3] for p in pts], marker=marker, color=color, label=engine)
+        for r in rows:
+            if r["engine"] == engine and r["status"] in ("timeout", "memory") and not (r.get("message") or "").startswith("not run"):
+                ax_t.axvline(4 * r["grid"] ** 2, color=color, lw=0.8, ls="--")
+                ax_t.text(4 * r["grid"] ** 2, 1, f" {engine}: {r['status']}", color=color, fontsize=7, rotation=90,
+                          transform=ax_t.get_xaxis_transform(), va="top")
+    ax_t.set(xlabel="system states (4·N²)", ylabel="seconds", title="time")
+    ax_m.set(xlabel="system states (4·N²)", ylabel="peak RSS (MB)", title="memory")
+    fig.suptitle(title)
     for ax in (ax_t, ax_m):
         ax.grid(True, which="both", lw=0.3)
-        ax.legend()
+        ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     return True
