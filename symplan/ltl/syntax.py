@@ -65,6 +65,15 @@ class Formula:
 
 def _node(cls):
     """Make ``cls`` a frozen dataclass node with the cached structural hash."""
+    check = cls.__dict__.get("__post_init__")
+
+    def post_init(self):
+        if check is not None:
+            check(self)
+        # Hash eagerly, children first: a deep formula never hashes by deep recursion.
+        self._cached_hash()
+
+    cls.__post_init__ = post_init
     cls = dataclass(frozen=True, slots=True, eq=False, repr=True)(cls)
     cls.__hash__ = Formula._cached_hash
     cls.__eq__ = Formula._eq
