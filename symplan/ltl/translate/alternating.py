@@ -38,9 +38,9 @@ Transition = tuple[Any, int]  # (label BDD, mask of successor states)
 StateTransition = tuple[Any, int, bool]  # (label, successors, good for the state's acceptance)
 
 
-def too_many_states(limit: int) -> ResourceLimit:
+def too_many_states(limit: int, why: str = "") -> ResourceLimit:
     """Return the error for an automaton that outgrows ``limit`` states."""
-    return ResourceLimit(f"the automaton of this formula exceeds {limit} states (--max-states)")
+    return ResourceLimit(f"the automaton of this formula exceeds {limit} states (--max-states){why}")
 
 
 @dataclass(frozen=True)

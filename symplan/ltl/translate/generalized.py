@@ -23,6 +23,7 @@ __all__ = ["Generalized", "build_generalized", "transitions"]
 
 MarkedTransition = tuple[Any, int, int]  # (label BDD, target mask, mark mask over final states)
 _PRUNE_LIMIT = 300
+_EDGES_PER_STATE = 20  # transitions allowed per allowed state, in one state and in all
 
 
 @dataclass(frozen=True)
@@ -68,8 +69,11 @@ def _members(mask: int):
         mask ^= low
 
 
-def transitions(vwaa: Alternating, mask: int) -> list[MarkedTransition]:
-    """Return the pruned transitions of the conjunction ``mask`` of alternating states."""
+def transitions(vwaa: Alternating, mask: int, budget: int) -> list[MarkedTransition]:
+    """Return the pruned transitions of the conjunction ``mask`` of alternating states.
+
+    Raises ResourceLimit when the partial products grow past ``budget``.
+    """
     bdd = vwaa.bdd
     partial: list[MarkedTransition] = [(bdd.true, 0, 0)]
     # Members with one transition first: they do not multiply the partial products.
@@ -85,6 +89,8 @@ def transitions(vwaa: Alternating, mask: int) -> list[MarkedTransition]:
         partial = _prune(bdd, grown)
         if not partial:
             return []
+        if len(partial) > budget:
+            raise too_many_states(budget // _EDGES_PER_STATE, f": a state has over {budget} transitions")
     # Gastin & Oddoux's marks: f is fulfilled when absent from the target, or on the letters
     # where one of f's own good transitions is implied (whichever member chose).
     pieces = [(a, e, m | (vwaa.final & ~e)) for a, e, m in partial]
@@ -110,7 +116,8 @@ def transitions(vwaa: Alternating, mask: int) -> list[MarkedTransition]:
 def build_generalized(vwaa: Alternating, max_states: int) -> Generalized:
     """Return the generalized Büchi automaton of ``vwaa``, reachable part only.
 
-    Raises ResourceLimit when it would have more than ``max_states`` states.
+    Raises ResourceLimit when it would have more than ``max_states`` states, or more than
+    20 × ``max_states`` transitions (in all, or in the making of one state's).
     """
     index: dict[int, int] = {}
     order: list[int] = []
@@ -127,9 +134,12 @@ def build_generalized(vwaa: Alternating, max_states: int) -> Generalized:
     initial = tuple(dict.fromkeys(visit(e) for e in vwaa.initial))
     raw_edges = []
     k = 0
+    budget = _EDGES_PER_STATE * max_states
     while k < len(order):
-        for a, e, m in transitions(vwaa, order[k]):
+        for a, e, m in transitions(vwaa, order[k], budget):
             raw_edges.append((k, a, m, visit(e)))
+        if len(raw_edges) > budget:
+            raise too_many_states(max_states, f": over {budget} transitions")
         k += 1
     # Number the final states that some state mentions; the others mark every edge.
     used = 0
