@@ -192,6 +192,24 @@ PARAMETRIC = {
 }
 
 
+def plain_go01(formula: str) -> int:
+    """Return the states of the same pipeline with every reduction off (GO01's constructions
+    with their pruning, the textbook degeneralization, unreachable/dead states removed)."""
+    from symplan.automata.reduce import Graph, new_manager, trim
+    from symplan.ltl.normal import nnf
+    from symplan.ltl.syntax import props
+    from symplan.ltl.translate.alternating import build_alternating
+    from symplan.ltl.translate.degeneralize import degeneralize
+    from symplan.ltl.translate.generalized import build_generalized
+
+    f = nnf(parse(formula))
+    ap = tuple(sorted(props(f)))
+    bdd = new_manager(ap)
+    gba = build_generalized(build_alternating(f, ap, bdd, 100000), 100000)
+    g = Graph(bdd, ap, len(gba.states), gba.initial, gba.edges, gba.num_marks, None)
+    return trim(degeneralize(g, 100000)).num_states
+
+
 def measure(formula: str) -> tuple[int, int, float]:
     """Return (states, transitions, seconds) of translating ``formula`` (best of three runs)."""
     f = parse(formula)
@@ -205,16 +223,17 @@ def measure(formula: str) -> tuple[int, int, float]:
 
 
 def family_rows(name: str, formulas: list[str], reference) -> tuple[str, list[str]]:
-    states = transitions = 0
+    states = transitions = plain = 0
     seconds = worst = 0.0
     for formula in formulas:
         s, t, sec = measure(formula)
+        plain += plain_go01(formula)
         states += s
         transitions += t
         seconds += sec
         worst = max(worst, sec)
     ref = "unknown" if reference is None else str(sum(reference))
-    return f"| {name} | {len(formulas)} | {states} | {transitions} | {ref} | {seconds:.2f} | {worst:.3f} |", []
+    return f"| {name} | {len(formulas)} | {states} | {transitions} | {plain} | {ref} | {seconds:.2f} | {worst:.3f} |", []
 
 
 def main(argv=None) -> int:
@@ -223,15 +242,20 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     out = []
     out.append("## Missions A–G (paper, section 5.2)\n")
-    out.append("| case | states | transitions | LTL2BA 1.1 | Spot 2.12 `ltl2tgba -B` | seconds |")
-    out.append("|---|---|---|---|---|---|")
+    out.append("| case | states | transitions | plain GO01 (ours, no reductions) | LTL2BA 1.1 | Spot 2.12 `ltl2tgba -B` | seconds |")
+    out.append("|---|---|---|---|---|---|---|")
     for case, formula in MISSIONS.items():
         s, t, sec = measure(formula)
-        out.append(f"| {case} | {s} | {t} | {LTL2BA_MISSIONS[case]} | {SPOT_MISSIONS[case]} | {sec:.3f} |")
+        out.append(
+            f"| {case} | {s} | {t} | {plain_go01(formula)} | {LTL2BA_MISSIONS[case]} | {SPOT_MISSIONS[case]} | {sec:.3f} |"
+        )
     out.append("")
     out.append("## Standard families\n")
-    out.append("| family | formulas | states (total) | transitions (total) | reference states (total) | seconds (total) | seconds (worst) |")
-    out.append("|---|---|---|---|---|---|---|")
+    out.append(
+        "| family | formulas | states (total) | transitions (total) | plain GO01 states (total)"
+        " | reference states (total) | seconds (total) | seconds (worst) |"
+    )
+    out.append("|---|---|---|---|---|---|---|---|")
     for name, formulas, ref in [
         ("Dwyer et al. specification patterns (dac)", DAC, None),
         ("Etessami–Holzmann (eh)", EH, None),
@@ -255,6 +279,11 @@ development machine, so they carry noise). Formula sources are listed in the scr
 
 """
 _FOOTER = """
+"Plain GO01" is our own pipeline with every reduction switched off: Gastin & Oddoux's
+alternating and generalized automata with their transition pruning, the textbook level
+degeneralization, then only unreachable and dead states removed. It is not LTL2BA (which also
+merges equivalent states), only a measure of what the reductions buy.
+
 "Reference states" for the parametric families is the proved minimum size of a Büchi
 automaton (Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f). LTL2BA's own
 per-formula sizes for the families are not reproduced here: we could not run LTL2BA (no
