@@ -38,6 +38,7 @@ class Counters:
     probes: int = 0
     largest_set_nodes: int = 0
     seconds: dict[str, float] = field(default_factory=dict)
+    phase_images: dict[str, int] = field(default_factory=dict)
 
 
 class Manager:

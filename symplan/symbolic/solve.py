@@ -84,8 +84,9 @@ class _Solver:
         self._lap("encode")
 
     def _lap(self, phase: str) -> None:
-        now = time.perf_counter()
-        self.mgr.counters.seconds[phase] = now - self.clock
+        now, counters = time.perf_counter(), self.mgr.counters
+        counters.seconds[phase] = now - self.clock
+        counters.phase_images[phase] = counters.image_ops - sum(counters.phase_images.values())
         self.clock = now
 
     def run(self) -> Lasso:
@@ -133,9 +134,11 @@ class _Solver:
 
     # -- witnesses ------------------------------------------------------------------------
     def _suffix_witness(self, table: PairTable, g: SegmentGraph, w: Any) -> tuple[list[State], list[State]]:
-        p = self.p
-        cycle = self._concrete_cycle(table, g, fair_cycle(g, w, p))
-        path = cheapest_path(p, p.initial, _union(self.mgr, [p.layout.cube(x) for x in cycle]), self.mgr.true)
+        p, mgr = self.p, self.mgr
+        # The cycle is sought near the first fixpoint state the run can reach, then the prefix to it.
+        near = cheapest_path(p, p.initial, w, mgr.true)[-1]
+        cycle = self._concrete_cycle(table, g, fair_cycle(g, w, p, near))
+        path = cheapest_path(p, p.initial, _union(mgr, [p.layout.cube(x) for x in cycle]), mgr.true)
         k = cycle.index(path[-1])
         return path[:-1], cycle[k:] + cycle[:k]
 
@@ -152,9 +155,8 @@ class _Solver:
         """Return (prefix, suffix): free path to ``lead[0]``, ``lead`` segments, then a fair cycle of ``g``."""
         p, mgr, lay = self.p, self.mgr, self.layout
         start = lead[-1]
-        region = _forward(g, lay.cube(start), w)
-        s_cycle = fair_cycle(g, region, p)
-        s_path = segment_path(g, p, start, _union(mgr, [lay.cube(x) for x in s_cycle]), region)
+        s_cycle = fair_cycle(g, w, p, start)
+        s_path = segment_path(g, p, start, _union(mgr, [lay.cube(x) for x in s_cycle]), w)
         cycle = self._concrete_cycle(table, g, s_cycle)
         first = cheapest_path(p, p.initial, lay.cube(lead[0]), ~p.pi)
         states = first[:-1]
@@ -192,6 +194,7 @@ class _Solver:
             "probes": counters.probes,
             "fixpoint_iterations": counters.fixpoint_iterations,
             "image_ops": counters.image_ops,
+            "image_ops_per_phase": dict(counters.phase_images),
             "cost_layers": table.layer_count,
             "segment_costs": len(table.costs),
             "seconds": dict(counters.seconds),
@@ -217,13 +220,3 @@ def _union(mgr: Manager, sets: list[Any]) -> Any:
     for u in sets:
         r |= u
     return r
-
-
-def _forward(g: SegmentGraph, start: Any, within: Any) -> Any:
-    """Return the S-states reachable from ``start`` in ``g`` inside ``within``."""
-    seen = frontier = start
-    while frontier != g.mgr.false:
-        g.mgr.counters.fixpoint_iterations += 1
-        frontier = g.post(frontier) & within & ~seen
-        seen |= frontier
-    return seen

@@ -25,15 +25,23 @@ def pick_state(p: Product, u: Any) -> State:
     return p.layout.decode(p.mgr.pick(u, p.layout.cur_vars))
 
 
-def fair_cycle(g: SegmentGraph, region: Any, p: Product) -> list[State]:
+def fair_cycle(g: SegmentGraph, region: Any, p: Product, near: State) -> list[State]:
     """Return S-states ``[u, v, …]`` forming a cycle of ``g`` inside ``region`` whose first segment is through F.
 
-    ``region`` must be closed under a fair path (every state has one staying inside it).
+    ``region`` must be closed under a fair path (each of its states has one staying inside it)
+    and hold ``near``. The segment through F is one nearest to ``near`` (fewest segments), so the
+    cycle is found close to where the run already is.
     """
     mgr, lay = p.mgr, p.layout
     while True:
         f_in = g.f_edges & mgr.let(lay.cur_to_src, region) & region
-        pick = mgr.pick(f_in, lay.src_vars + lay.cur_vars)
+        f_sources = mgr.let(lay.src_to_cur, mgr.exist(lay.cur_vars, f_in))
+        ring = seen = lay.cube(near)
+        while ring & f_sources == mgr.false:
+            mgr.counters.fixpoint_iterations += 1
+            ring = g.post(ring) & region & ~seen
+            seen |= ring
+        pick = mgr.pick(f_in & mgr.let(lay.cur_to_src, ring & f_sources), lay.src_vars + lay.cur_vars)
         u, v = lay.decode(pick, "src"), lay.decode(pick, "cur")
         u_set = lay.cube(u)
         rings = [lay.cube(v)]
@@ -48,7 +56,7 @@ def fair_cycle(g: SegmentGraph, region: Any, p: Product) -> list[State]:
         if seen & u_set != mgr.false:
             back = _backtrack(g, p, rings, u)  # v … u
             return [u] + back[:-1]
-        region = seen
+        region, near = seen, v  # u is not reachable from v: a fair cycle lies ahead of v
 
 
 def _backtrack(g: SegmentGraph, p: Product, rings: list[Any], last: State) -> list[State]:
