@@ -17,7 +17,7 @@ from __future__ import annotations
 from ...automata.buchi import Buchi
 from ...automata.reduce import Graph, new_manager, simulation_reduce, to_buchi
 from ..normal import nnf, simplify as simplify_ltl
-from ..syntax import And, Formula, Globally, conj, props
+from ..syntax import And, Finally, Formula, Globally, Next, Or, conj, disj, props
 from .alternating import build_alternating
 from .degeneralize import degeneralize_best
 from .generalized import build_generalized
@@ -26,7 +26,11 @@ __all__ = ["translate"]
 
 
 def split_globally(f: Formula) -> Formula:
-    """Rewrite G(a ∧ b) to G a ∧ G b everywhere, so each G F φ is a state of its own."""
+    """Rewrite G(a ∧ b) to G a ∧ G b, G X a to X G a, and X G F a to G F a, everywhere.
+
+    All three are LTL laws (the last because G F a does not depend on a prefix). They give
+    each G F φ a state of its own, where the alternating automaton handles it best.
+    """
     kids = f.children()
     if not kids:
         return f
@@ -34,17 +38,28 @@ def split_globally(f: Formula) -> Formula:
         arg = split_globally(f.arg)
         if isinstance(arg, And):
             return conj(*(split_globally(Globally(a)) for a in arg.args))
+        if isinstance(arg, Next):
+            return split_globally(Next(Globally(arg.arg)))
         return Globally(arg)
+    if isinstance(f, Next):
+        arg = split_globally(f.arg)
+        if isinstance(arg, Globally) and isinstance(arg.arg, Finally):
+            return arg
+        if isinstance(arg, And) and all(_is_recurrence(a) for a in arg.args):
+            return arg
+        return Next(arg)
     new = tuple(split_globally(k) for k in kids)
     if new == kids:
         return f
     if isinstance(f, And):
         return conj(*new)
-    from ..syntax import Or, disj
-
     if isinstance(f, Or):
         return disj(*new)
     return type(f)(*new)
+
+
+def _is_recurrence(f: Formula) -> bool:
+    return isinstance(f, Globally) and isinstance(f.arg, Finally)
 
 
 def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool = True) -> Buchi:
