@@ -4,7 +4,8 @@
 per snapshot, with the car's path from one upload to the next drawn along the lanes, read left to
 right (then top to bottom) like the paper's Figures A–G; failed primitives are marked with a red
 cross. ``save_gap_plot`` plots the time since the last upload over the whole run, with the plan's
-bound as a line. matplotlib is imported only when a picture is drawn (the ``plot`` extra).
+bound as a line. matplotlib is imported only when a picture is drawn (the ``plot`` extra), and
+only its bare ``Figure`` (PNG through the Agg canvas): no pyplot, no global backend switch.
 """
 
 from __future__ import annotations
@@ -14,11 +15,20 @@ from typing import Any
 
 from ..errors import SymplanError
 from ..systems.roads import RoadNetwork
-from .network import _pyplot, draw_network
+from .network import draw_network
 
 __all__ = ["snapshot_spans", "save_run_snapshots", "save_gap_plot"]
 
 _PATH, _FAIL = "#2060c0", "#d02020"
+
+
+def _figure(**options: Any) -> Any:
+    """Return a bare matplotlib ``Figure`` (no pyplot: no global state, no window; PNG through Agg)."""
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise SymplanError("drawing needs matplotlib, which is not installed (pip install 'symplan[plot]')") from None
+    return Figure(**options)
 
 
 def snapshot_spans(run: Any, count: int) -> list[tuple[int, int]]:
@@ -73,13 +83,13 @@ def save_run_snapshots(net: RoadNetwork, car: Any, run: Any, path: str | Path, *
 
     ``car`` is the ``symplan.sim.Car`` that drove ``run`` (its primitives give the lanes driven).
     """
-    plt = _pyplot()
     spans = snapshot_spans(run, max(1, count))
     if not spans:
         raise SymplanError("the run has no moves to draw")
     cols = min(len(spans), 4)
     rows = (len(spans) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.0 * rows + 0.6), squeeze=False)
+    fig = _figure(figsize=(4.2 * cols, 4.0 * rows + 0.6))
+    axes = fig.subplots(rows, cols, squeeze=False)
     for k, (a, b) in enumerate(spans):
         ax = axes[k // cols][k % cols]
         ea, eb = run.events[a], run.events[b]
@@ -94,14 +104,14 @@ def save_run_snapshots(net: RoadNetwork, car: Any, run: Any, path: str | Path, *
         axes[k // cols][k % cols].axis("off")
     if title:
         fig.suptitle(title, fontsize=11)
-    _save(plt, fig, path)
+    _save(fig, path)
     return len(spans)
 
 
 def save_gap_plot(run: Any, path: str | Path, *, title: str = "") -> None:
     """Plot the time since the last upload over ``run``, with the plan's bound, and write the picture."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(10, 3.6))
+    fig = _figure(figsize=(10, 3.6))
+    ax = fig.subplots()
     xs: list[float] = []
     ys: list[float] = []
     last = None
@@ -133,13 +143,11 @@ def save_gap_plot(run: Any, path: str | Path, *, title: str = "") -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
     ax.set_title(title or "time since the last upload")
-    _save(plt, fig, path)
+    _save(fig, path)
 
 
-def _save(plt: Any, fig: Any, path: str | Path) -> None:
+def _save(fig: Any, path: str | Path) -> None:
     try:
         fig.savefig(path, dpi=110, bbox_inches="tight")
     except OSError as err:
         raise SymplanError(f"{path}: cannot write the picture: {err.strerror or err}") from None
-    finally:
-        plt.close(fig)

@@ -4,20 +4,32 @@
 measured time between uploads); ``Monitor`` tracks the executed word through the mission's
 Büchi automaton; ``FailureModel`` draws Remark 5.1's primitive failures; ``recovery_policy``
 gives ``none`` (blind, as the paper's car) or ``replan``; ``run_trials`` repeats seeded runs.
+
+The names below are loaded on first use, so ``import symplan.sim.failures`` stays light
+(the monitor needs scipy).
 """
 
-from .car import DEFAULT_CYCLES, Car, Event, Run, default_speed
-from .failures import REMARK_5_1, FailureModel, ScriptedFailures, failure_outcome
-from .mission import SimMission, prepare
-from .monitor import Monitor, Tracking
-from .primitives import KINDS, Primitive, PrimitiveTable, Timing
-from .recovery import RECOVERIES, recovery_policy
-from .trials import TrialsReport, run_trials
+from __future__ import annotations
 
-__all__ = [
-    "DEFAULT_CYCLES", "Car", "Event", "Run", "default_speed",
-    "REMARK_5_1", "FailureModel", "ScriptedFailures", "failure_outcome",
-    "SimMission", "prepare", "Monitor", "Tracking",
-    "KINDS", "Primitive", "PrimitiveTable", "Timing",
-    "RECOVERIES", "recovery_policy", "TrialsReport", "run_trials",
-]
+import importlib
+from typing import Any
+
+_HOME = {
+    "DEFAULT_CYCLES": "car", "Car": "car", "Event": "car", "Run": "car", "default_speed": "car",
+    "REMARK_5_1": "failures", "FailureModel": "failures", "ScriptedFailures": "failures",
+    "failure_outcome": "failures",
+    "SimMission": "mission", "prepare": "mission",
+    "Monitor": "monitor", "Tracking": "monitor",
+    "KINDS": "primitives", "Primitive": "primitives", "PrimitiveTable": "primitives", "Timing": "primitives",
+    "path_points": "primitives",
+    "RECOVERIES": "recovery", "recovery_policy": "recovery",
+    "TrialsReport": "trials", "run_trials": "trials", "trial_rng": "trials",
+}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOME:
+        raise AttributeError(f"module 'symplan.sim' has no attribute {name!r}")
+    return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)

@@ -15,23 +15,12 @@ from ..errors import FormatError, ModelError
 from ..numbers import decimal_text, to_fraction
 from ..result import Plan
 from .car import Car, Run
-from .failures import REMARK_5_1, FailureModel
+from .failures import FAIL_OPTIONS, REMARK_5_1, FailureModel
 from .mission import SimMission, check_system, prepare
 from .recovery import recovery_policy
 from .trials import run_trials, trial_rng
 
-__all__ = ["FAIL_OPTIONS", "SimulateRequest", "simulate_command", "number"]
-
-#: ``--fail-NAME`` options and the primitive kind each sets.
-FAIL_OPTIONS = {
-    "left": "turn_left",
-    "right": "turn_right",
-    "straight": "straight",
-    "road": "follow_road",
-    "enter": "enter_lot",
-    "leave": "leave_lot",
-}
-
+__all__ = ["SimulateRequest", "simulate_command", "number"]
 
 @dataclass(frozen=True)
 class SimulateRequest:

@@ -29,17 +29,10 @@ from typing import Mapping, Protocol
 
 from ..errors import ModelError
 from ..numbers import to_fraction
-from .primitives import KINDS, Primitive, PrimitiveTable
+from .kinds import FAIL_OPTIONS, KINDS, REMARK_5_1
+from .primitives import Primitive, PrimitiveTable
 
-__all__ = ["REMARK_5_1", "FailureSource", "FailureModel", "ScriptedFailures", "failure_outcome"]
-
-#: Failure probability per primitive kind observed on the paper's Khepera III (Remark 5.1).
-REMARK_5_1: Mapping[str, Fraction] = {
-    "turn_left": Fraction(3, 50),
-    "turn_right": Fraction(1, 50),
-    "enter_lot": Fraction(3, 50),
-    "leave_lot": Fraction(1, 50),
-}
+__all__ = ["REMARK_5_1", "FAIL_OPTIONS", "FailureSource", "FailureModel", "ScriptedFailures", "failure_outcome"]
 
 # The other outcomes of each manoeuvre, most plausible first.
 _ALTERNATIVES = {

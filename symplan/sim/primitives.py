@@ -29,11 +29,9 @@ from typing import Mapping
 from ..errors import ModelError
 from ..numbers import to_fraction
 from ..systems.roads import Leg, RoadNetwork
+from .kinds import KINDS
 
 __all__ = ["KINDS", "Primitive", "Timing", "PrimitiveTable", "path_points"]
-
-#: Every kind of motion primitive, in the order the docs list them.
-KINDS = ("straight", "turn_left", "turn_right", "follow_road", "enter_lot", "leave_lot")
 
 _TURN_KIND = {"straight": "straight", "left": "turn_left", "right": "turn_right"}
 
