@@ -99,7 +99,8 @@ class _Solver:
             raise Infeasible()
         s = p.pi & fair
         table = PairTable(p, s, fair)
-        first = first_visits(p, p.initial, p.pi) & s
+        # The first π-visits matter only where the transient counts (run, lex).
+        first = first_visits(p, p.initial, p.pi) & s if self.cost != "suffix" else None
         if self.cost == "suffix":
             tau, g, w = least_threshold(table, lambda g, warm: _nonempty(mgr, fair_segment_states(g, s if warm is None else warm)))
             self._lap("threshold")
