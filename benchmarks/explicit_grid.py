@@ -2,10 +2,12 @@
 
     .venv/bin/python benchmarks/explicit_grid.py                  # 16, 32, 64 (all modes), density 0.25
     .venv/bin/python benchmarks/explicit_grid.py --sizes 32,64 --modes suffix --repeat 3
+    .venv/bin/python benchmarks/explicit_grid.py --compare --sizes 16,32   # Alg. 1 segment phase, 3 ways
 
 Prints one Markdown row per (grid, mode): system and product sizes, the phase times of
 ``symplan.explicit.solve`` (product, segment search, witness) and the total wall time, best of
-``--repeat``. The translation is timed apart (it does not depend on the grid).
+``--repeat`` (and the first run, which also pays the system's cached integer-weight and array
+views). The translation is timed apart (it does not depend on the grid).
 """
 
 from __future__ import annotations
@@ -34,7 +36,11 @@ def main() -> None:
     ap.add_argument("--density", default="0.25")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--compare", action="store_true",
+                    help="time the segment phase alone: layered search, per-source scipy, the paper's join over F")
     args = ap.parse_args()
+    if args.compare:
+        return compare(args)
 
     t = time.perf_counter()
     automaton = translate(FORMULA)
@@ -43,18 +49,19 @@ def main() -> None:
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()}; "
           f"formula: {FORMULA}; Büchi states {automaton.num_states}; translate {t_translate:.3f} s")
     print("| grid | mode | system states | product (reachable) | π-states | C | C′ | rounds "
-          "| product s | search s | witness s | total s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| product s | search s | witness s | total s | first run s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for n in (int(x) for x in args.sizes.split(",")):
         t = time.perf_counter()
         system = grid_system(n, seed=args.seed, density=args.density)
         t_build = time.perf_counter() - t
         for mode in args.modes.split(","):
-            best = None
+            best, first = None, None
             for _ in range(args.repeat):
                 t = time.perf_counter()
                 lasso = solve(system, automaton, pi, mode)
                 wall = time.perf_counter() - t
+                first = wall if first is None else first
                 if best is None or wall < best[0]:
                     best = (wall, lasso)
             wall, lasso = best
@@ -62,8 +69,41 @@ def main() -> None:
             print(f"| {n}×{n} | {mode} | {system.num_states} | {lasso.product_states} ({lasso.reachable_states}) "
                   f"| {lasso.stats['pi_states']} | {decimal_text(lasso.cost)} | {decimal_text(lasso.cost_run)} "
                   f"| {lasso.stats['limit_rounds']} | {s['product']:.3f} | {s['search']:.3f} | {s['witness']:.3f} "
-                  f"| {wall:.3f} |", flush=True)
+                  f"| {wall:.3f} | {first:.3f} |", flush=True)
         print(f"<!-- grid {n}: system built in {t_build:.2f} s -->")
+
+
+def compare(args) -> None:
+    """Time the three ways to get d0/d1, at the limit the solver ends with (2·max weight) and unlimited."""
+    import numpy as np
+
+    from symplan.explicit.product import build_product
+    from symplan.explicit.shortest_paths import LayeredSearch, SegmentGraph, TooLarge, segments_by_join
+
+    automaton, pi = translate(FORMULA), parse("upload")
+    print("| grid | limit | segments d0 / d1 | layered (numpy) s | per-S scipy Dijkstra s | paper: D_S→F + D_F→S, min over F s |")
+    print("|---|---|---|---|---|---|")
+    for n in (int(x) for x in args.sizes.split(",")):
+        system = grid_system(n, seed=args.seed, density=args.density)
+        prod = build_product(system, automaton, pi)
+        for limit in (2 * max(system.integer_weights[0]), np.inf):
+            t = time.perf_counter()
+            graph = SegmentGraph(prod)
+            search = LayeredSearch(graph, max_pairs=10**9, max_layers=10**9)
+            search.advance(limit)
+            seg = search.segments()
+            t_layered = time.perf_counter() - t
+            t = time.perf_counter()
+            graph.segments(limit)
+            t_scipy = time.perf_counter() - t
+            t = time.perf_counter()
+            try:
+                segments_by_join(prod, limit, max_pairs=3 * 10**8)
+                t_join = f"{time.perf_counter() - t:.3f}"
+            except TooLarge:
+                t_join = "join > 3e8 terms"
+            print(f"| {n}×{n} | {limit} | {len(seg.c0)} / {len(seg.c1)} | {t_layered:.3f} | {t_scipy:.3f} | {t_join} |",
+                  flush=True)
 
 
 if __name__ == "__main__":

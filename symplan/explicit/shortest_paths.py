@@ -1,4 +1,4 @@
-"""Compute S-to-S segment costs and paths on the product with Dijkstra (scipy.sparse.csgraph).
+"""Compute S-to-S segment costs and paths on the product (Alg. 1 steps 1, 4 and 5's minimum over F).
 
 A *segment* is a path ``s = v0 → v1 → … → vk = t`` (k ≥ 1) between S-states whose interior
 ``v1 … v(k-1)`` avoids S. Two costs per ordered pair of S-states (``s = t`` allowed):
@@ -8,18 +8,24 @@ A *segment* is a path ``s = v0 → v1 → … → vk = t`` (k ≥ 1) between S-s
   ``vi`` with ``0 ≤ i ≤ k`` is accepting — an interior F-state, or ``s ∈ F``, or ``t ∈ F``.
   (Endpoints count: they lie on the cycle, so their F-visit is the cycle's.)
 
-Both come out of one forward Dijkstra per S-state on the *segment graph*, the product with
-(a) every vertex doubled into layers ``ℓ ∈ {0, 1}`` = "F not yet / already met", an edge into
-an F-state landing in layer 1, and (b) every S-state split into a source copy (its own layer
-nodes, used only as the start) and a sink copy per layer (incoming edges only), so a search
-stops at the first S-state it meets. ``d0 = min(sink0, sink1)`` and ``d1 = sink1``.
+Both are single-source distances on the *segment graph*: the product with (a) every vertex
+doubled into layers ``ℓ ∈ {0, 1}`` = "F not yet / already met", an edge into an F-state landing
+in layer 1, and (b) every S-state split into a source copy (its own layer nodes, used only as
+the start) and a sink copy per layer (incoming edges only), so a search stops at the first
+S-state it meets. ``d0 = min(sink0, sink1)`` and ``d1 = sink1``. The layer-1 distance is the
+paper's ``min_f D_S→F(s, f) + D_F→S(f, t)`` without materializing the join over F.
 
-This is Alg. 1 steps 1 and 4 in one pass: the paper's F→S / S→F tables followed by a minimum
-over F are exactly the layer-1 distances, computed without the ``n_S · n_F · n_S`` join (the
-join is quadratic in n_S per F-state when segments overlap, as they do on road grids).
+Three ways to compute them, all exact and cross-checked in the tests:
 
-Distances are float64 on integer weights: exact while every path weight is below 2**53, which
-``SegmentGraph`` checks once (the total weight of its edges bounds every simple path).
+- ``LayeredSearch``: every S-source at once, one Dial search over (source, node) pairs in
+  numpy, resumable as the limit grows — the default on large products;
+- ``SegmentGraph.segments``: one scipy Dijkstra per S-state (dense rows, in chunks) — the
+  default when n_S·|V| is small, and the fallback when the pair search outgrows its budget;
+- ``segments_by_join``: the paper's formulation (forward and backward Dijkstra per S- or
+  F-state, then a vectorized min-plus join over F) — for the cross-check and the benchmark.
+
+scipy distances are float64 on integer weights: exact while every path weight is below 2**53,
+which ``SegmentGraph`` checks once (the total weight of its edges bounds every simple path).
 """
 
 from __future__ import annotations
@@ -34,7 +40,7 @@ from ..errors import ResourceLimit
 from .arrays import expand_rows, first_of_each, unique_sorted
 from .product import Product
 
-__all__ = ["SegmentGraph", "Segments", "LayeredSearch", "TooLarge", "shortest_path_tree", "path_to"]
+__all__ = ["SegmentGraph", "Segments", "LayeredSearch", "TooLarge", "segments_by_join", "shortest_path_tree", "path_to"]
 
 _EXACT = 2.0**53
 
@@ -242,6 +248,54 @@ class LayeredSearch:
 
 
 
+
+
+def segments_by_join(product: Product, limit: float = np.inf, max_pairs: int = 50_000_000) -> Segments:
+    """Return the same segments as ``SegmentGraph.segments``, computed the paper's way (Alg. 1 steps 1, 4, 5).
+
+    On the S-split graph (no layers): ``d0`` and D_{S→F} from one forward Dijkstra per S-state,
+    D_{F→S} from one backward Dijkstra per S-state (or, when 2·n_F < n_S, per F-state: the
+    cheaper side), then ``d1(s, t) = min_f D_{S→F}(s, f) + D_{F→S}(f, t)`` as one vectorized
+    sparse min-plus join over F (no loop over triples), and ``d1 = d0`` where s or t is in F.
+    The join has Σ_f |in(f)|·|out(f)| terms; kept as a cross-check and for the benchmark.
+    """
+    n = product.num_vertices
+    s_vertices = np.flatnonzero(product.pi)
+    ns = len(s_vertices)
+    s_index = np.full(n, -1, dtype=np.int64)
+    s_index[s_vertices] = np.arange(ns)
+    src, dst = product.edge_sources(), product.indices
+    target = np.where(s_index[dst] >= 0, n + s_index[dst], dst)  # S-states entered become sinks
+    w = product.weights.astype(np.float64)
+    g = sp.csr_matrix((w, (src, target)), shape=(n + ns, n + ns))
+    f_vertices = np.flatnonzero(product.accepting & ~product.pi)  # interior F-states
+    lim = limit
+    fwd = dijkstra(g, directed=True, indices=s_vertices, limit=lim) if ns else np.zeros((0, n + ns))
+    d0 = fwd[:, n:]
+    if 2 * len(f_vertices) < ns:  # per-F: forward from f gives f → t, backward from f gives s → f
+        f_to_t = dijkstra(g, directed=True, indices=f_vertices, limit=lim)[:, n:]
+        s_to_f = dijkstra(g.T.tocsr(), directed=True, indices=f_vertices, limit=lim)[:, s_vertices].T
+    else:
+        s_to_f = fwd[:, f_vertices]
+        f_to_t = dijkstra(g.T.tocsr(), directed=True, indices=n + np.arange(ns), limit=lim)[:, f_vertices].T
+    ai, af = np.nonzero(np.isfinite(s_to_f))  # D_{S→F} entries (s, f)
+    bf, bt = np.nonzero(np.isfinite(f_to_t))  # D_{F→S} entries (f, t), sorted by f
+    b_start = np.searchsorted(bf, np.arange(len(f_vertices)))
+    b_count = np.bincount(bf, minlength=len(f_vertices))
+    if int(b_count[af].sum()) > max_pairs:
+        raise TooLarge()
+    rows, bidx = expand_rows(b_start[af], b_count[af])
+    key = ai[rows] * ns + bt[bidx]
+    val = s_to_f[ai[rows], af[rows]] + f_to_t[bf[bidx], bt[bidx]]
+    d1 = np.full(ns * ns, np.inf)
+    np.minimum.at(d1, key, val)
+    d1 = d1.reshape(ns, ns)
+    d1[d1 > lim] = np.inf
+    ends_in_f = product.accepting[s_vertices]
+    d1 = np.where(ends_in_f[:, None] | ends_in_f[None, :], d0, d1)
+    i0, j0 = np.nonzero(np.isfinite(d0))
+    i1, j1 = np.nonzero(np.isfinite(d1))
+    return Segments(i0, j0, d0[i0, j0].astype(np.int64), i1, j1, d1[i1, j1].astype(np.int64))
 
 
 def shortest_path_tree(matrix, sources, limit: float = np.inf) -> tuple[np.ndarray, np.ndarray]:

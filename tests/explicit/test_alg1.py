@@ -116,3 +116,30 @@ def test_bottleneck_not_total_weight():
     edges = [(0, 1, 3), (1, 2, 3), (2, 0, 3), (0, 3, 2), (3, 0, 3)]
     prod = graph(4, edges, f=[0], s=[0, 1, 2])
     assert optimum(prod) == (3, (0, 1, 2))
+
+
+def test_paper_join_over_f_agrees_with_layered_segments():
+    # Alg. 1 as the paper writes it (D_{S→F} + D_{F→S} minimized over F, both sides) against the
+    # layered search, on random products, with and without a limit
+    import random
+
+    from randomized import random_buchi, random_system
+
+    from symplan.explicit.product import build_product
+    from symplan.explicit.shortest_paths import segments_by_join
+    from symplan.ltl.syntax import Prop
+
+    sides = set()
+    for seed in range(60):
+        rng = random.Random(900 + seed)
+        ts, aut = random_system(rng, 3, 25, 4), random_buchi(rng)
+        prod = build_product(ts, aut, Prop("p"))
+        g = SegmentGraph(prod)
+        sides.add(2 * int((prod.accepting & ~prod.pi).sum()) < g.ns)
+        for limit in (np.inf, 6):
+            a, b = segments_by_join(prod, limit), g.segments(limit)
+            for name in ("0", "1"):
+                got = sorted(zip(*(getattr(a, k + name).tolist() for k in "abc")))
+                want = sorted(zip(*(getattr(b, k + name).tolist() for k in "abc")))
+                assert got == want, f"seed {900 + seed} limit {limit} d{name}"
+    assert sides == {True, False}  # both the per-S and the per-F side were exercised
