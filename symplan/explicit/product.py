@@ -5,9 +5,10 @@ initial states ``{q0} × S0``; accepting ``Q × F``; ``S_π = {(q, s) : π(L(q))
 reachable from the initial ones are built (Alg. 2 silently assumes the optimal cycle is reachable).
 
 Each automaton guard and π are evaluated once per *distinct label set* of the system, not per
-state. The search is a breadth-first frontier expansion in numpy: a level's states are joined
-with their system edges and then with the automaton successors of their (label class, automaton
-state) key, all with ``np.repeat`` — no Python loop over states or edges.
+state. Edges are generated in numpy: states are joined with their system edges and then with
+the automaton successors of their (label class, automaton state) key, all with ``np.repeat`` —
+no Python loop over states or edges. Reachability is one scipy BFS over the whole product when
+that is small, else a level-by-level frontier expansion that builds only the reachable part.
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import breadth_first_order
 
 from ..automata.buchi import Buchi
 from ..ltl.syntax import FALSE, Formula, evaluate
@@ -89,8 +92,14 @@ def _automaton_table(automaton: Buchi, letters: list[frozenset[str]]) -> tuple[n
 
 
 
-def build_product(system: WeightedTS, automaton: Buchi, pi: Formula) -> Product:
-    """Return the part of T × B reachable from ``{q0} × S0``."""
+def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = 4_000_000) -> Product:
+    """Return the part of T × B reachable from ``{q0} × S0``.
+
+    When the whole product has at most ``full_edges_max`` edges they are generated in one
+    vectorized pass and the reachable part is found by one scipy BFS (no per-level overhead on
+    long, thin systems); otherwise a level-by-level frontier expansion builds only what is
+    reachable.
+    """
     k = automaton.num_states
     nq = system.num_states
     cls, letters = _label_classes(system)
@@ -101,36 +110,52 @@ def build_product(system: WeightedTS, automaton: Buchi, pi: Formula) -> Product:
     np.cumsum(np.bincount(src_q, minlength=nq), out=q_indptr[1:])
     q_deg = np.diff(q_indptr)
 
-    visited = np.zeros(nq * k, dtype=bool)
-    frontier = np.array(sorted(system.initial * k + s for s in automaton.initial), dtype=np.int64).reshape(-1)
-    visited[frontier] = True
-    initial_flat = frontier
-    e_src, e_dst, e_w = [], [], []
-    while len(frontier):
-        q, b = np.divmod(frontier, k)
+    def edges_from(states: np.ndarray):
+        q, b = np.divmod(states, k)
         # join with the system edges of q ...
         row, edge = expand_rows(q_indptr[q], q_deg[q])
         key = cls[q[row]] * k + b[row]
         # ... then with the automaton successors of (L(q), b)
         row2, succ = expand_rows(t_indptr[key], t_deg[key])
         edge = edge[row2]
-        src = frontier[row[row2]]
-        dst = dst_q[edge] * k + t_dst[succ]
-        e_src.append(src)
-        e_dst.append(dst)
-        e_w.append(w_q[edge])
-        new = unique_sorted(dst[~visited[dst]])
-        visited[new] = True
-        frontier = new
+        return states[row[row2]], dst_q[edge] * k + t_dst[succ], w_q[edge]
+
+    visited = np.zeros(nq * k, dtype=bool)
+    initial_flat = np.array(sorted(system.initial * k + s for s in automaton.initial), dtype=np.int64).reshape(-1)
+    per_class = t_deg.reshape(len(letters), k).sum(axis=1) if k else np.zeros(len(letters), dtype=np.int64)
+    if k and int((q_deg * per_class[cls]).sum()) <= full_edges_max:
+        src, dst, w = edges_from(np.arange(nq * k, dtype=np.int64))
+        root = nq * k  # a super-source into the initial states
+        g = sp.csr_matrix(
+            (np.ones(len(src) + len(initial_flat)),
+             (np.concatenate([src, np.full(len(initial_flat), root)]), np.concatenate([dst, initial_flat]))),
+            shape=(root + 1, root + 1),
+        )
+        order = breadth_first_order(g, root, directed=True, return_predecessors=False)
+        visited[order[order < root]] = True
+        keep = visited[src]
+        e_src, e_dst, e_w = [src[keep]], [dst[keep]], [w[keep]]
+    else:
+        frontier = initial_flat
+        visited[frontier] = True
+        e_src, e_dst, e_w = [], [], []
+        while len(frontier):
+            src, dst, w = edges_from(frontier)
+            e_src.append(src)
+            e_dst.append(dst)
+            e_w.append(w)
+            new = unique_sorted(dst[~visited[dst]])
+            visited[new] = True
+            frontier = new
 
     flat = np.flatnonzero(visited).astype(np.int64)
     none = [np.zeros(0, dtype=np.int64)]
     src = np.searchsorted(flat, np.concatenate(e_src or none))
     dst = np.searchsorted(flat, np.concatenate(e_dst or none))
     w = np.concatenate(e_w or none)
-    order = np.lexsort((dst, src))
-    src, dst, w = src[order], dst[order], w[order]
     n = len(flat)
+    order = np.argsort(src * max(n, 1) + dst)  # by (src, dst); pairs are unique
+    src, dst, w = src[order], dst[order], w[order]
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
     system_of = flat // k
