@@ -3,7 +3,8 @@
 360 instances: 240 random Büchi automata and 120 random LTL formulas (translated), each in all
 three cost modes. Every symbolic lasso is checked by ``symplan.verify`` (the formula by lasso
 semantics, or the automaton's acceptance) and by the oracle's independent recomputation. The
-``cudd`` backend runs every instance, ``autoref`` every fifth. A failure message names the seed.
+``cudd`` backend runs every instance, ``autoref`` every fifth, and the ``seg`` decision procedure
+(instead of ``pairs``) every fourth. A failure message names the seed.
 """
 
 from __future__ import annotations
@@ -63,12 +64,12 @@ def test_symbolic_matches_explicit_and_verifies(block):
             continue
         system, automaton, pi, formula = case
         brute = brute_force_costs(system, automaton, pi, 5) if seed % 3 == 0 else None
-        backends = ("cudd", "autoref") if seed % 5 == 0 else ("cudd",)
+        backends = [("cudd", "pairs")] + [("autoref", "pairs")] * (seed % 5 == 0) + [("cudd", "seg")] * (seed % 4 == 1)
         for mode in ("suffix", "run", "lex"):
             ref = solve_or_none(explicit_solve, system, automaton, pi, mode)
-            for backend in backends:
-                where = f"seed {seed}, {mode}, {backend}, formula {formula}, pi {pi}"
-                got = solve_or_none(symbolic_solve, system, automaton, pi, mode, backend=backend)
+            for backend, method in backends:
+                where = f"seed {seed}, {mode}, {backend}, {method}, formula {formula}, pi {pi}"
+                got = solve_or_none(symbolic_solve, system, automaton, pi, mode, backend=backend, method=method)
                 assert (got is None) == (ref is None), where
                 if got is None:
                     continue

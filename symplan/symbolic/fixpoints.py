@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
-__all__ = ["reachable", "until", "fair_states", "first_visits", "fair_segment_states", "backward_rings"]
+__all__ = ["reachable", "until", "fair_states", "first_visits", "fair_segment_states", "backward_rings",
+           "bounded_pre"]
 
 
 def reachable(g: Any, init: Any):
@@ -103,3 +104,45 @@ def backward_rings(g: Any, target: Any, within: Any) -> list[Any]:
             return rings
         rings.append(ring)
         seen |= ring
+
+
+def bounded_pre(p: Any, targets: Any, tau: int, s: Any, region: Any) -> tuple[Any, Any]:
+    """Return the S-states with a segment of cost ≤ ``tau`` into ``targets``, and those with one through F.
+
+    A backward bucketed (Dial) search over cost layers 0..τ with one "F seen" flag bit. The
+    targets are a cost-0 seed that is expanded but not settled (a segment may return to its own
+    start); S-states reached are segment starts and are not expanded; interior states stay in
+    ``region``; (v, 0) is dominated once (v, 1) is settled at no higher cost.
+    """
+    mgr, lay = p.mgr, p.layout
+    flag, acc, fv = mgr.bdd.var(lay.flag), p.accepting, [lay.flag]
+    pending: dict[int, Any] = {}
+
+    def expand(items: Any, cost: int) -> None:
+        for w, r in p.parts.items():
+            c = cost + w
+            if c > tau:
+                continue
+            img = p.pre(items, r) & region
+            if img == mgr.false:
+                continue
+            img = (img & ~acc) | (mgr.exist(fv, img) & acc & flag)
+            pending[c] = pending[c] | img if c in pending else img
+
+    seeds = targets & s
+    expand((seeds & acc & flag) | (seeds & ~acc & ~flag), 0)
+    settled = settled_f = starts = mgr.false
+    while pending:
+        c = min(pending)
+        mgr.counters.fixpoint_iterations += 1
+        new = pending.pop(c) & ~settled
+        settled_f |= mgr.exist(fv, new & flag)
+        new &= flag | ~settled_f
+        if new == mgr.false:
+            continue
+        settled |= new
+        starts |= new & s
+        inner = new & ~s
+        if inner != mgr.false:
+            expand(inner, c)
+    return mgr.exist(fv, starts), mgr.exist(fv, starts & flag)

@@ -15,6 +15,9 @@ lies there); (v, 0) is dominated once (v, 1) is settled at no higher cost.
 
 ``graph(i)`` is the segment graph of threshold ``costs[i]``: an S-state steps to every S-state it
 reaches by a segment of cost ≤ that threshold (through F, for ``pre_f``).
+
+``BoundedSegments`` is the ``seg`` procedure's segment graph: no table, no source bits; each
+``pre`` is one cost-bounded backward search (``fixpoints.bounded_pre``) — low memory, more images.
 """
 
 from __future__ import annotations
@@ -22,9 +25,10 @@ from __future__ import annotations
 import bisect
 from typing import Any
 
+from .fixpoints import bounded_pre
 from .product import Product
 
-__all__ = ["PairTable", "SegmentGraph"]
+__all__ = ["PairTable", "SegmentGraph", "BoundedSegments", "BoundedGraph"]
 
 
 class SegmentGraph:
@@ -58,7 +62,7 @@ class SegmentGraph:
 class PairTable:
     """The incremental multi-source segment search; ``extend_to(c)`` settles every cost ≤ c."""
 
-    def __init__(self, product: Product, s: Any, region: Any):
+    def __init__(self, product: Product, s: Any, region: Any, sources: Any = None):
         self.product = product
         self.mgr = mgr = product.mgr
         self.layout = lay = product.layout
@@ -71,7 +75,8 @@ class PairTable:
         for a, b in zip(lay.src_vars, lay.cur_vars):
             same &= bdd.var(a).equiv(bdd.var(b))
         acc = self.accepting
-        self.seeds = s & same & ((acc & self.flag) | (~acc & ~self.flag))
+        start = s if sources is None else s & sources
+        self.seeds = start & same & ((acc & self.flag) | (~acc & ~self.flag))
         self.settled = bdd.false
         self._settled_f = bdd.false  # ∃flag. settled ∧ flag, for dominance
         self.pending: dict[int, Any] = {}
@@ -145,3 +150,44 @@ class PairTable:
         self.mgr.observe(self.settled)
         if self.cumulative:
             self.mgr.observe(self.cumulative[-1])
+
+
+class BoundedGraph:
+    """The segment graph of threshold ``tau`` without a table: ``pre``/``pre_f`` by bounded backward search."""
+
+    def __init__(self, owner: "BoundedSegments", tau: int):
+        self.mgr = owner.product.mgr
+        self.owner = owner
+        self.tau = tau
+
+    def pre(self, y: Any):
+        """Return the S-states with a segment (≤ τ) into ``y``."""
+        return self.owner.search(y, self.tau)[0]
+
+    def pre_f(self, y: Any):
+        """Return the S-states with a segment (≤ τ) through F into ``y``."""
+        return self.owner.search(y, self.tau)[1]
+
+
+class BoundedSegments:
+    """The ``seg`` procedure's graphs over S-states, one bounded search per ``pre`` (last one cached)."""
+
+    def __init__(self, product: Product, s: Any, region: Any):
+        self.product = product
+        self.mgr = product.mgr
+        self.s = s
+        self.region = region
+        self.searches = 0
+        self._last: tuple[Any, int, tuple[Any, Any]] | None = None
+
+    def graph(self, tau: int) -> BoundedGraph:
+        return BoundedGraph(self, tau)
+
+    def search(self, y: Any, tau: int) -> tuple[Any, Any]:
+        """Return (starts, starts through F) of the segments ≤ ``tau`` into ``y``; the fixpoint asks twice in a row."""
+        if self._last is not None and self._last[1] == tau and self._last[0] == y:
+            return self._last[2]
+        self.searches += 1
+        out = bounded_pre(self.product, y, tau, self.s, self.region)
+        self._last = (y, tau, out)
+        return out

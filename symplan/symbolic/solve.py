@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import time
 from fractions import Fraction
+from functools import partial
 from typing import Any
 
 from ..automata.buchi import Buchi
@@ -29,13 +30,13 @@ from .fixpoints import backward_rings, fair_segment_states, fair_states, first_v
 from .layout import Layout
 from .manager import Manager, resource_guard
 from .product import Product
-from .segments import PairTable, SegmentGraph
-from .threshold import least_threshold
+from .segments import BoundedSegments, PairTable, SegmentGraph
+from .threshold import least_integer_threshold, least_threshold
 from .witness import State, cheapest_path, expand_segment, fair_cycle, lasso_costs, pick_state, segment_path
 
 __all__ = ["solve", "METHODS"]
 
-METHODS = ("pairs",)
+METHODS = ("pairs", "seg")
 
 
 def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
@@ -51,7 +52,9 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
     cost : ``suffix`` (C), ``run`` (C′) or ``lex`` (C′ among the C-optimal runs).
     backend : ``"cudd"`` or ``"autoref"``; default ``dd.cudd`` when it imports.
     reordering : dynamic variable reordering (default off; reported in ``stats``).
-    method : the decision procedure; ``"pairs"`` (SYMBOLIC.md).
+    method : the decision procedure (SYMBOLIC.md): ``"pairs"`` (one multi-source segment table,
+        bisection over its costs; fastest) or ``"seg"`` (a bounded backward search per fixpoint
+        step, no source bits; least memory).
     max_memory : CUDD's memory ceiling in bytes (default 2 GiB); beyond it ``ResourceLimit``.
 
     Raises ``Infeasible`` when no run satisfies the specification.
@@ -69,14 +72,14 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
     if automaton.num_states == 0 or not automaton.initial:
         raise Infeasible("no run of the system satisfies the specification (the automaton has no initial state)")
     with resource_guard("symbolic engine", max_memory):
-        return _Solver(encoding, automaton, pi, cost, backend, reordering, max_memory).run()
+        return _Solver(encoding, automaton, pi, cost, method, backend, reordering, max_memory).run()
 
 
 class _Solver:
     """One planning problem's state across the phases (kept together for the statistics)."""
 
-    def __init__(self, encoding, automaton, pi, cost, backend, reordering, max_memory):
-        self.encoding, self.automaton, self.cost = encoding, automaton, cost
+    def __init__(self, encoding, automaton, pi, cost, method, backend, reordering, max_memory):
+        self.encoding, self.automaton, self.cost, self.method = encoding, automaton, cost, method
         self.clock = time.perf_counter()
         self.mgr = Manager(backend, reordering, max_memory, size_hint=encoding.num_states * automaton.num_states)
         self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states)
@@ -97,34 +100,50 @@ class _Solver:
         self._lap("fair")
         if fair == mgr.false:
             raise Infeasible()
-        s = p.pi & fair
-        table = PairTable(p, s, fair)
+        s = self.s = p.pi & fair
+        self.fair = fair
+        if self.method == "pairs":
+            self.table = PairTable(p, s, fair)
+            search = partial(least_threshold, self.table)
+        else:
+            self.table = None
+            segments = self.segments = BoundedSegments(p, s, fair)
+            # a minimum-cost segment visits each reachable product state at most once
+            upper = max(1, mgr.count(self.reach, self.layout.state_bits)) * max(p.weights)
+            search = partial(least_integer_threshold, segments, upper=upper)
         # The first π-visits matter only where the transient counts (run, lex).
         first = first_visits(p, p.initial, p.pi) & s if self.cost != "suffix" else None
+
+        def fair_cycle_exists(g: Any, warm: Any):
+            return _nonempty(mgr, fair_segment_states(g, s if warm is None else warm))
+
         if self.cost == "suffix":
-            tau, g, w = least_threshold(table, lambda g, warm: _nonempty(mgr, fair_segment_states(g, s if warm is None else warm)))
+            tau, _, w = search(fair_cycle_exists, lower=0)
             self._lap("threshold")
+            table, (g,) = self._graphs(w, tau)
             prefix, suffix = self._suffix_witness(table, g, w)
             want = (tau, None)
         elif self.cost == "run":
-            def holds(g: SegmentGraph, warm: Any):
+            def holds(g: Any, warm: Any):
                 w = fair_segment_states(g, s if warm is None else warm)
                 return w if w & first != mgr.false else None
 
-            b, g, w = least_threshold(table, holds)
+            b, _, w = search(holds, lower=0)
             self._lap("threshold")
+            table, (g,) = self._graphs(w, b)
             prefix, suffix = self._compose(table, [pick_state(p, first & w)], b, g, w)
             want = (None, b)
         else:
-            tau, g_star, w_star = least_threshold(table, lambda g, warm: _nonempty(mgr, fair_segment_states(g, s if warm is None else warm)))
+            tau, _, w_star = search(fair_cycle_exists, lower=0)
 
-            def reaches(g: SegmentGraph, warm: Any):
+            def reaches(g: Any, warm: Any):
                 rings = backward_rings(g, w_star, s)
                 hit = first & _union(mgr, rings)
                 return (rings, hit) if hit != mgr.false else None
 
-            b, g_b, (rings, hit) = least_threshold(table, reaches, lower=tau)
+            b, _, (rings, hit) = search(reaches, lower=tau)
             self._lap("threshold")
+            table, (g_b, g_star) = self._graphs(_union(mgr, rings), b, tau)
             prefix, suffix = self._lex_witness(table, g_b, rings, hit, g_star, w_star)
             want = (tau, b)
         self._lap("witness")
@@ -132,6 +151,24 @@ class _Solver:
         if (want[0] is not None and c != want[0]) or (want[1] is not None and c_run != want[1]):
             raise RuntimeError(f"internal error: the witness costs ({c}, {c_run}) differ from the thresholds {want}")
         return self._lasso(prefix, suffix, c, c_run, table)
+
+    def _graphs(self, sources: Any, *taus: int) -> tuple[PairTable, tuple[SegmentGraph, ...]]:
+        """Return a pair table holding the segments out of ``sources`` up to max(taus), and its graph per τ.
+
+        ``pairs`` has it already; ``seg`` builds one now, for the witness only, from the fixpoint's
+        states (``sources``) and only up to the optimum — the concrete segments come from its layers.
+        """
+        table = self.table
+        if table is None:
+            table = PairTable(self.p, self.s, self.fair, sources=sources)
+        table.extend_to(max(taus))
+        graphs = []
+        for tau in taus:
+            i = table.index_at_most(tau)
+            if i < 0 or table.costs[i] != tau:
+                raise RuntimeError(f"internal error: no segment of the optimal cost {tau}")
+            graphs.append(table.graph(i))
+        return table, tuple(graphs)
 
     # -- witnesses ------------------------------------------------------------------------
     def _suffix_witness(self, table: PairTable, g: SegmentGraph, w: Any) -> tuple[list[State], list[State]]:
@@ -186,7 +223,8 @@ class _Solver:
         stats = {
             "backend": mgr.backend,
             "reordering": mgr.reordering,
-            "method": "pairs",
+            "method": self.method,
+            "bounded_searches": self.segments.searches if self.method == "seg" else 0,
             "relation_nodes": self.p.relation_nodes,
             "partition_nodes": self.p.partition_nodes,
             "weights": len(self.p.weights),

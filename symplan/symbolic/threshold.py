@@ -15,9 +15,9 @@ import bisect
 from typing import Any, Callable
 
 from ..errors import Infeasible
-from .segments import PairTable, SegmentGraph
+from .segments import BoundedSegments, PairTable, SegmentGraph
 
-__all__ = ["least_threshold"]
+__all__ = ["least_threshold", "least_integer_threshold"]
 
 #: predicate(graph, warm) -> its witness data when it holds at graph.tau, else None.
 Predicate = Callable[[SegmentGraph, Any], Any]
@@ -59,3 +59,36 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
             hi, g_hi, data_hi = mid, g, data
     table.observe()
     return table.costs[hi], g_hi, data_hi
+
+
+def least_integer_threshold(segments: BoundedSegments, holds: Predicate, lower: int, upper: int) -> tuple[int, Any, Any]:
+    """Return ``(τ, graph, data)`` for the least integer τ in [``lower``, ``upper``] where ``holds`` is not None.
+
+    The ``seg`` procedure has no table of segment costs to bisect over, so it searches the
+    integers: doubling from the least weight, then bisection. The least τ is a segment cost
+    anyway (feasibility only changes there). Raises ``Infeasible`` beyond ``upper``.
+    """
+    counters = segments.mgr.counters
+    tau = max(lower, min(segments.product.weights, default=1), 1)
+    failed = lower - 1
+    while True:
+        counters.probes += 1
+        g = segments.graph(tau)
+        data = holds(g, None)
+        if data is not None:
+            break
+        failed = tau
+        if tau >= upper:
+            raise Infeasible()
+        tau = min(2 * tau, upper)
+    hi, g_hi, data_hi = tau, g, data
+    while hi - failed > 1:
+        mid = (hi + failed) // 2
+        counters.probes += 1
+        g = segments.graph(mid)
+        data = holds(g, data_hi)
+        if data is None:
+            failed = mid
+        else:
+            hi, g_hi, data_hi = mid, g, data
+    return hi, g_hi, data_hi
