@@ -19,7 +19,7 @@ from dataclasses import replace
 from itertools import permutations
 from typing import Callable, Sequence
 
-from ...automata.reduce import Graph, scc_info, trim
+from ...automata.reduce import Graph, _sccs, scc_info
 from .alternating import too_many_states
 
 _SEARCH_BUDGET = 4000  # edges × marks beyond which the mark order is not searched
@@ -113,12 +113,78 @@ def drop_implied_marks(g: Graph) -> Graph:
     return g if len(keep) == g.num_marks else reorder_marks(g, keep)
 
 
+def _plain_size(
+    g: Graph, comp: list[int], good: list[bool], order: Sequence[int], enter: bool, max_states: int
+) -> int:
+    """Return the number of useful states ``degeneralize`` would build for this order and policy.
+
+    The same construction as ``degeneralize`` on integers only (no labels), then the count of
+    states that reach an accepting cycle: the cheap score the search ranks candidates by.
+    """
+    n = len(order)
+    table = [sum(1 << i for i, k in enumerate(order) if m >> k & 1) for m in range(1 << g.num_marks)]
+    out: list[list[tuple[int, int]]] = [[] for _ in range(g.num_states)]
+    for s, _, m, d in g.edges:
+        out[s].append((table[m], d))
+    entry = n if enter else 0
+    index: dict[tuple[int, int], int] = {}
+    first_level: dict[int, int] = {}
+    order_: list[tuple[int, int]] = []
+    succ: list[list[int]] = []
+
+    def visit(s: int, level: int) -> int:
+        i = index.get((s, level))
+        if i is None:
+            i = index[(s, level)] = len(order_)
+            if i >= max_states:
+                raise too_many_states(max_states)
+            order_.append((s, level))
+            succ.append([])
+            first_level.setdefault(s, level)
+        return i
+
+    for s in g.initial:
+        visit(s, entry if good[comp[s]] else 0)
+    k = 0
+    while k < len(order_):
+        s, level = order_[k]
+        for m, d in out[s]:
+            if not good[comp[d]]:
+                j = 0
+            elif comp[d] != comp[s]:
+                j = first_level.get(d, entry)
+            else:
+                j = 0 if level == n else level
+                while j < n and m >> j & 1:
+                    j += 1
+            succ[k].append(visit(d, j))
+        k += 1
+    ba_comp = _sccs(len(order_), succ)
+    accepting_comp = {
+        ba_comp[i] for i, (_, level) in enumerate(order_)
+        if level == n and any(ba_comp[j] == ba_comp[i] for j in succ[i])
+    }
+    pred: list[list[int]] = [[] for _ in order_]
+    for i, ss in enumerate(succ):
+        for j in ss:
+            pred[j].append(i)
+    alive = {i for i in range(len(order_)) if ba_comp[i] in accepting_comp}
+    stack = list(alive)
+    while stack:
+        for p in pred[stack.pop()]:
+            if p not in alive:
+                alive.add(p)
+                stack.append(p)
+    return len(alive)
+
+
 def _candidates(g: Graph, max_states: int, limit: int = 120) -> list[tuple[tuple[int, ...], bool]]:
     """Return (mark order, entry policy) pairs, best first by the plain degeneralization's size."""
     n = g.num_marks
+    comp, good = scc_info(g)
 
     def size(order, enter: bool = False) -> int:
-        return trim(degeneralize(reorder_marks(g, order), max_states, enter)).num_states
+        return _plain_size(g, comp, good, order, enter, max_states)
 
     orders: list[tuple[int, ...]]
     if len(g.edges) * n > _SEARCH_BUDGET:
@@ -138,7 +204,7 @@ def _candidates(g: Graph, max_states: int, limit: int = 120) -> list[tuple[tuple
 
 
 def degeneralize_best(
-    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 4
+    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 6
 ) -> Graph:
     """Degeneralize ``g`` in a few promising ways; return the smallest after ``finish``."""
     if g.accepting is not None:
