@@ -32,7 +32,7 @@ from .buchi import Buchi
 from .simulation import simulation_classes
 
 __all__ = [
-    "Graph", "new_manager", "from_buchi", "to_buchi", "trim", "merge_parallel",
+    "Graph", "new_manager", "from_buchi", "to_buchi", "trim", "merge_parallel", "sccs", "scc_info",
     "simulation_reduce", "reduce",
 ]
 
@@ -192,7 +192,7 @@ def merge_parallel(g: Graph) -> Graph:
     return replace(g, edges=edges)
 
 
-def _sccs(n: int, succ: list[list[int]]) -> list[int]:
+def sccs(n: int, succ: list[list[int]]) -> list[int]:
     """Return the SCC index of each state (Tarjan, iterative)."""
     index = [-1] * n
     low = [0] * n
@@ -243,7 +243,7 @@ def scc_info(g: Graph) -> tuple[list[int], list[bool]]:
     succ: list[list[int]] = [[] for _ in range(g.num_states)]
     for s, _, _, d in g.edges:
         succ[s].append(d)
-    comp = _sccs(g.num_states, succ)
+    comp = sccs(g.num_states, succ)
     ncomp = max(comp, default=-1) + 1
     cyclic = [False] * ncomp
     marks = [0] * ncomp

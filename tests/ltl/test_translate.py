@@ -33,6 +33,7 @@ MISSIONS = {
     "G": f"{D} & G(g3 -> (!u1 U u2))",
 }
 LTL2BA_STATES = {"A": 3, "B": 7, "C": 11, "D": 18, "E": 49, "F": 36, "G": 27}
+SPOT_STATES = {"A": 3, "B": 5, "C": 10, "D": 12, "E": 37, "F": 24, "G": 16}  # ltl2tgba -B, 2.12
 
 def check_language(f: Formula, names: list[str], rng: random.Random, lassos: int, seed) -> None:
     b = translate(f)
@@ -117,8 +118,9 @@ def test_missions_accept_exactly_their_lassos(case):
 
 
 @pytest.mark.parametrize("case", sorted(MISSIONS))
-def test_missions_are_no_larger_than_ltl2ba(case):
-    assert translate(MISSIONS[case]).num_states <= LTL2BA_STATES[case]
+def test_missions_are_no_larger_than_ltl2ba_or_spot(case):
+    states = translate(MISSIONS[case]).num_states
+    assert states <= LTL2BA_STATES[case] and states <= SPOT_STATES[case], states
 
 
 def test_unsatisfiable_formula_gives_the_empty_automaton():

@@ -19,7 +19,7 @@ from dataclasses import replace
 from itertools import permutations
 from typing import Callable, Sequence
 
-from ...automata.reduce import Graph, _sccs, scc_info
+from ...automata.reduce import Graph, sccs, scc_info
 from .alternating import too_many_states
 
 _SEARCH_BUDGET = 4000  # edges × marks beyond which the mark order is not searched
@@ -159,7 +159,7 @@ def _plain_size(
                     j += 1
             succ[k].append(visit(d, j))
         k += 1
-    ba_comp = _sccs(len(order_), succ)
+    ba_comp = sccs(len(order_), succ)
     accepting_comp = {
         ba_comp[i] for i, (_, level) in enumerate(order_)
         if level == n and any(ba_comp[j] == ba_comp[i] for j in succ[i])
