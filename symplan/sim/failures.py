@@ -28,7 +28,7 @@ from fractions import Fraction
 from typing import Mapping, Protocol
 
 from ..errors import ModelError
-from ..numbers import to_fraction
+from ..numbers import decimal_text, to_fraction
 from .kinds import FAIL_OPTIONS, KINDS, REMARK_5_1
 from .primitives import Primitive, PrimitiveTable
 
@@ -67,7 +67,8 @@ class FailureModel:
             except ValueError:
                 raise ModelError(f"failure probability for {kind}: {value!r} is not a number") from None
             if not 0 <= p <= 1:
-                raise ModelError(f"failure probability for {kind}: {value} is outside [0, 1]")
+                shown = decimal_text(p) or f"{p.numerator}/{p.denominator}"
+                raise ModelError(f"failure probability for {kind}: {shown} is outside [0, 1]")
             clean[kind] = p
         object.__setattr__(self, "probabilities", clean)
 
