@@ -343,6 +343,76 @@ def _run_road(args, out: Output) -> int:
              f"{len(net.lots)} lots, {len(net.states)} states")
     return 0
 
+# ---- simulate (issue 6) ---------------------------------------------------------------------
+def _add_simulate(p: argparse.ArgumentParser) -> None:
+    from .result import COST_MODES
+    from .sim.kinds import FAIL_OPTIONS, KINDS, REMARK_5_1
+
+    p.add_argument("system", metavar="SYSTEM", nargs="?", default=None,
+                   help="a road network ROADS.toml, or its compiled TS.json with --roads (omit with --case)")
+    p.add_argument("--case", default=None, metavar="X", help="a mission A-G on the testbed (encodings/)")
+    p.add_argument("-f", "--formula", help="the LTL mission (with SYSTEM); G F pi is conjoined when absent")
+    p.add_argument("--pi", help="the optimizing proposition (with SYSTEM), e.g. 'u1 | u2'")
+    p.add_argument("--roads", metavar="ROADS.toml", default=None,
+                   help="the road network's geometry (default for --case: the testbed's roads.toml)")
+    p.add_argument("--plan", dest="plan_file", metavar="PLAN.json", default=None,
+                   help="drive this plan (symplan plan --json) instead of planning")
+    p.add_argument("--engine", choices=("symbolic", "explicit"), default="symbolic",
+                   help="planner for the plan and the re-plans (default symbolic)")
+    p.add_argument("--cost", choices=COST_MODES, default="suffix", help="cost mode of the plan and the re-plans")
+    p.add_argument("--speed", default=None, metavar="M/S",
+                   help="the car's constant speed in m/s (default 0.04225, Table 1's lengths over its times)")
+    p.add_argument("--overhead", action="append", default=[], metavar="KIND=SECONDS",
+                   help=f"fixed extra seconds of a primitive (repeatable; kinds: {', '.join(KINDS)}; default 0)")
+    p.add_argument("--failures", action="store_true",
+                   help="let primitives fail at Remark 5.1's rates (on by default with --trials or any --fail-*)")
+    for opt, kind in FAIL_OPTIONS.items():
+        default = REMARK_5_1.get(kind, 0)
+        p.add_argument(f"--fail-{opt}", default=None, metavar="P",
+                       help=f"failure probability of {kind} in [0, 1] (default {default})")
+    p.add_argument("--recover", choices=("none", "replan"), default="none",
+                   help="after a failure: none = keep executing the plan's commands blindly (the paper's car); "
+                        "replan = re-plan from the current product state")
+    p.add_argument("--trials", type=int, default=None, metavar="N", help="run N seeded trials with failures")
+    p.add_argument("--seed", type=int, default=0, help="random seed of the failures (default 0)")
+    p.add_argument("--cycles", type=int, default=20, metavar="K",
+                   help="drive the prefix and K suffix cycles' worth of moves (default 20)")
+    p.add_argument("--figure", metavar="PATH.png", default=None,
+                   help="draw the run's upload-to-upload snapshots to PATH and the time since the last upload "
+                        "to PATH-gaps.png (needs matplotlib)")
+    p.add_argument("--snapshots", type=int, default=None, metavar="N",
+                   help="snapshots in the figure (default: the uploads of one suffix cycle)")
+    p.add_argument("--json", action="store_true", help="print the run (or the trials) as one JSON document")
+
+
+def _run_simulate(args, out: Output) -> int:
+    from .sim.command import SimulateRequest, number, simulate_command
+    from .sim.kinds import FAIL_OPTIONS
+
+    if args.case is not None and (args.system or args.formula or args.pi):
+        raise UsageError("give either --case X or SYSTEM --formula F --pi P, not both")
+    overheads = {}
+    for item in args.overhead:
+        kind, sep, value = item.partition("=")
+        if not sep:
+            raise UsageError(f"--overhead {item!r}: write KIND=SECONDS, e.g. enter_lot=5")
+        overheads[kind.strip()] = number(value, f"--overhead {kind.strip()}")
+    fail = {kind: number(getattr(args, f"fail_{opt}"), f"--fail-{opt}")
+            for opt, kind in FAIL_OPTIONS.items() if getattr(args, f"fail_{opt}") is not None}
+    req = SimulateRequest(
+        case=args.case, system=args.system, formula=args.formula, pi=args.pi, roads=args.roads,
+        plan_file=args.plan_file, engine=args.engine, cost=args.cost,
+        speed=None if args.speed is None else number(args.speed, "--speed"),
+        overheads=overheads, fail=fail, failures_on=args.failures, recover=args.recover,
+        trials=args.trials, seed=args.seed, cycles=args.cycles, figure=args.figure, snapshots=args.snapshots)
+    doc, lines = simulate_command(req, progress)
+    if args.json:
+        out.json(doc)
+    else:
+        for line in lines:
+            out.write(line)
+    return 0
+
 # ==== end of subcommands ====
 _COMMANDS: list[tuple[str, str, Callable, Callable]] = [
     ("translate", "translate an LTL formula into a state-based Büchi automaton", _add_translate, _run_translate),
@@ -350,6 +420,7 @@ _COMMANDS: list[tuple[str, str, Callable, Callable]] = [
     ("bench", "benchmark the engines on scaled road grids", _add_bench, _run_bench),
     ("cases", "the paper's Table 1: missions A-G planned on the testbed, beside the paper's numbers", _add_cases, _run_cases),
     ("road", "compile or draw a road network (TOML)", _add_road, _run_road),
+    ("simulate", "drive a plan on the road network: motion primitives, failures, recovery, time between uploads", _add_simulate, _run_simulate),
 ]
 
 
