@@ -77,23 +77,29 @@ def run_costs(system: WeightedTS, pi: Formula, prefix, suffix) -> tuple[Fraction
     """Return (C, C′) of the run ``prefix · suffix^ω`` by the definitions (eq. 2 and eq. 5).
 
     Three copies of the suffix contain every distinct gap: the prefix's, the one across the
-    junction, the cycle's own and the one across the wrap-around. ``C`` is ``inf``-free: it raises
-    ``ValueError`` when π never holds on the suffix.
+    junction, the cycle's own and the one across the wrap-around. Computed on the system's exact
+    integer weights, scaled back at the end. Raises ``ValueError`` when the run is not a path
+    or π never holds on the suffix.
     """
-    seq = list(prefix) + list(suffix) * 3
-    hits = [i for i, q in enumerate(seq) if evaluate(pi, system.labels[q])]
-    times = [Fraction(0)]
-    for u, v in zip(seq, seq[1:]):
-        w = system.weight(u, v)
-        if w is None:
-            raise ValueError(f"no edge {system.names[u]!r} -> {system.names[v]!r}")
-        times.append(times[-1] + w)
+    nq = system.num_states
+    src, dst, w = system.arrays
+    _, scale = system.integer_weights
+    seq = np.asarray(list(prefix) + list(suffix) * 3, dtype=np.int64)
+    keys = src * nq + dst  # sorted: edges are sorted by (src, dst)
+    steps = seq[:-1] * nq + seq[1:]
+    at = np.minimum(np.searchsorted(keys, steps), max(len(keys) - 1, 0))
+    if len(steps) and (not len(keys) or (keys[at] != steps).any()):
+        bad = int(np.flatnonzero(keys[at] != steps)[0]) if len(keys) else 0
+        raise ValueError(f"no edge {system.names[seq[bad]]!r} -> {system.names[seq[bad + 1]]!r}")
+    times = np.concatenate([[0], np.cumsum(w[at])]) if len(steps) else np.zeros(1, dtype=np.int64)
+    label_pi = {lab: evaluate(pi, lab) for lab in {system.labels[q] for q in set(seq.tolist())}}
+    hits = np.flatnonzero([label_pi[system.labels[q]] for q in seq.tolist()])
+    gaps, starts = np.diff(times[hits]), hits[:-1]
     p, n = len(prefix), len(suffix)
-    gaps = [(i, times[j] - times[i]) for i, j in zip(hits, hits[1:])]
-    cycle = [g for i, g in gaps if p + n <= i < p + 2 * n]
-    if not cycle:
+    cycle = gaps[(starts >= p + n) & (starts < p + 2 * n)]
+    if not len(cycle):
         raise ValueError("π never holds on the suffix")
-    return max(cycle), max(g for i, g in gaps if i < p + 2 * n)
+    return int(cycle.max()) * scale, int(gaps[starts < p + 2 * n].max()) * scale
 
 
 def _has_fair_cycle(prod: Product) -> bool:
@@ -182,7 +188,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     starts = start_cost = leads = None
     if cost != "suffix":
         starts, start_cost, leads = _first_pi(prod, graph)
-    limit = float(options.get("initial_limit", 2 * max_w))
+    limit = max(1.0, float(options.get("initial_limit", 2 * max_w)))
     chunk_bytes = options.get("chunk_bytes", 1 << 28)
     # per-source scipy Dijkstra costs O(|V|) each just to set up; when that is small, use it,
     # else the all-sources layered search (falling back to scipy if it outgrows its budget)
@@ -219,7 +225,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
         raise Infeasible()  # a fair cycle exists, so this means π-free leads only; kept for safety
 
     t = time.perf_counter()
-    run = _assemble(prod, graph, plan, lim + 0.5, cost, starts, leads)
+    run = _assemble(prod, graph, plan, min(lim, plan.value) + 0.5, cost, starts, leads)  # no segment is longer
     seconds["witness"] = time.perf_counter() - t
     prefix_v, suffix_v = _tuck(*run)
     prefix = tuple(int(prod.system[v]) for v in prefix_v)
