@@ -1,10 +1,11 @@
 """Benchmark the symbolic engine on the paper's seven missions (cases A–G) on the testbed.
 
-For each case: translate once, then plan with the symbolic engine (each backend asked for) in
+For each case: translate once, then plan with the symbolic engine (each backend and method asked for) in
 each cost mode, best of ``--repeat`` runs, beside the explicit engine; costs must agree. Prints
 a Markdown table (the numbers recorded in ``benchmarks/symbolic.md``).
 
-    .venv/bin/python benchmarks/symbolic_missions.py [--backends cudd,autoref] [--modes suffix,run,lex] [--repeat 3]
+    .venv/bin/python benchmarks/symbolic_missions.py [--backends cudd,autoref] [--methods pairs,seg]
+        [--modes suffix,run,lex] [--repeat 3]
 """
 
 from __future__ import annotations
@@ -41,12 +42,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--backends", default="cudd")
     ap.add_argument("--modes", default="suffix,run,lex")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--methods", default="pairs")
     args = ap.parse_args(argv)
     missions = tomllib.loads((ROOT / "encodings" / "missions.toml").read_text())
     system = load_system(ROOT / "encodings" / missions["system"])
     pi = parse(missions["pi"])
     print(f"testbed: {system.num_states} states, {system.num_edges} edges; pi = {pi}\n")
-    print("| case | mode | Büchi | product | reachable | C | C′ | backend | symbolic s | explicit s | "
+    print("| case | mode | Büchi | product | reachable | C | C′ | backend/method | symbolic s | explicit s | "
           "probes | cost layers | images | relation nodes | largest set |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for case in missions["cases"]:
@@ -54,16 +56,16 @@ def main(argv: list[str] | None = None) -> int:
         automaton = translate(specification(formula, pi))
         for mode in args.modes.split(","):
             ref, t_exp = best_of(args.repeat, lambda: explicit_solve(system, automaton, pi, mode))
-            for backend in args.backends.split(","):
-                got, t_sym = best_of(args.repeat, lambda: symbolic_solve(system, automaton, pi, mode, backend=backend))
+            for backend, method in [(b, m) for b in args.backends.split(",") for m in args.methods.split(",")]:
+                got, t_sym = best_of(args.repeat, lambda: symbolic_solve(system, automaton, pi, mode, backend=backend, method=method))
                 reasons = check(system, formula, pi, got)
                 key = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lambda l: (l.cost, l.cost_run)}[mode]
                 if reasons or key(got) != key(ref):
-                    print(f"MISMATCH case {case['case']} {mode} {backend}: {reasons} {key(got)} vs {key(ref)}", file=sys.stderr)
+                    print(f"MISMATCH case {case['case']} {mode} {backend}/{method}: {reasons} {key(got)} vs {key(ref)}", file=sys.stderr)
                     return 1
                 s = got.stats
                 print(f"| {case['case']} | {mode} | {automaton.num_states} | {got.product_states} | {got.reachable_states} | "
-                      f"{decimal_text(got.cost)} | {decimal_text(got.cost_run)} | {backend} | {t_sym:.4f} | {t_exp:.4f} | "
+                      f"{decimal_text(got.cost)} | {decimal_text(got.cost_run)} | {backend}/{method} | {t_sym:.4f} | {t_exp:.4f} | "
                       f"{s['probes']} | {s['cost_layers']} | {s['image_ops']} | {s['relation_nodes']} | {s['largest_set_nodes']} |")
     return 0
 

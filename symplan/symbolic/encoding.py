@@ -6,7 +6,9 @@ declares its state as named bit-vector *fields*; the engine builds a ``Layout`` 
 An encoding never names BDD variables: it builds predicates from ``layout.cur(field)`` and
 ``layout.nxt(field)`` (``Vec`` bit vectors: ``eq_const``, ``le_const``/``lt_const``/``ge_const``/
 ``gt_const``/``in_range``, ``eq``, ``eq_plus(other, k, modulus=None)``), or from sorted index
-lists (``layout.set_from_indices``, ``layout.relation_from_pairs``). A structured system — a
+lists (``layout.set_from_indices``, ``layout.relation_from_pairs``, or ``from_sorted_keys`` over
+any bits). ``layout.field_bits(name, "cur" | "nxt")`` gives a field's bit names (most significant
+first) for building ``Vec(layout.bdd, bits)`` over a slice of a field. A structured system — a
 road grid with coordinates and a heading — thus encodes its moves as arithmetic predicates
 without enumerating states, and its BDDs grow with the number of bits, not of states.
 
@@ -23,6 +25,10 @@ What an encoding provides (all BDDs over the ``layout`` it is given):
                       that weight, over ``cur`` (source) and ``nxt`` (target) bits
     state_index(values)  the system state index of a state given as ``{field: value}``
     state_name(index)    a name for people
+
+Several relations may hold the same edge with different weights: the least one counts. Edges
+into codes outside ``valid`` are dropped. Weights must be positive integers (scale decimals by
+their common denominator into ``weight_scale``).
 
 Example — a ring of ``n`` states, one step of weight 1 from ``k`` to ``k + 1 mod n``, ``home``
 at 0, encoded arithmetically::

@@ -1,0 +1,37 @@
+"""What the symbolic engine reports about itself, and the settings it must honour."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from symplan.ltl.parse import parse
+from symplan.ltl.translate import translate
+from symplan.symbolic import solve
+from symplan.systems import load_system
+from symplan.verify import specification
+
+FIG2 = load_system(Path(__file__).resolve().parents[2] / "encodings" / "examples" / "fig2.json")
+PI = parse("upload")
+AUTOMATON = translate(specification(parse("GF gather & GF recharge"), PI))
+
+
+@pytest.mark.parametrize("backend", ["cudd", "autoref"])
+@pytest.mark.parametrize("method", ["pairs", "seg"])
+def test_stats_name_the_backend_method_and_work_done(backend, method):
+    lasso = solve(FIG2, AUTOMATON, PI, backend=backend, method=method)
+    s = lasso.stats
+    assert (s["backend"], s["method"], s["reordering"]) == (backend, method, False)
+    assert s["relation_nodes"] > 0 and s["largest_set_nodes"] > 0
+    assert s["probes"] >= 1 and s["image_ops"] > 0 and s["fixpoint_iterations"] > 0
+    assert set(s["seconds"]) == {"encode", "reach", "fair", "threshold", "witness"}
+    assert sum(s["image_ops_per_phase"].values()) == s["image_ops"]
+    assert lasso.cost == 7
+
+
+def test_dynamic_reordering_is_used_when_asked_and_changes_no_answer():
+    plain = solve(FIG2, AUTOMATON, PI, "lex", backend="cudd")
+    reordered = solve(FIG2, AUTOMATON, PI, "lex", backend="cudd", reordering=True)
+    assert reordered.stats["reordering"] is True
+    assert (reordered.cost, reordered.cost_run) == (plain.cost, plain.cost_run)
