@@ -280,9 +280,13 @@ development machine, so they carry noise). Formula sources are listed in the scr
 """
 _FOOTER = """
 "Plain GO01" is our own pipeline with every reduction switched off: Gastin & Oddoux's
-alternating and generalized automata with their transition pruning, the textbook level
-degeneralization, then only unreachable and dead states removed. It is not LTL2BA (which also
-merges equivalent states), only a measure of what the reductions buy.
+alternating and generalized automata with their transition pruning (plus our one-state
+G F φ, see `alternating.py`), the textbook level degeneralization, then only unreachable and
+dead states removed. It is not LTL2BA (which also merges equivalent states), only a measure
+of what the reductions buy.
+
+Known third-party numbers: for ccj-alpha n=3, F(p1&F(p2&Fp3)) & F(q1&F(q2&Fq3)), Cichoń et
+al. report LTL2BA 25 states, Spot (of 2009) 31, minimum 16; we build 16 (n=1..3: 4, 9, 16).
 
 "Reference states" for the parametric families is the proved minimum size of a Büchi
 automaton (Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f). LTL2BA's own
