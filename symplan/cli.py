@@ -367,7 +367,7 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
     p.add_argument("--failures", action="store_true",
                    help="let primitives fail at Remark 5.1's rates (on by default with --trials or any --fail-*)")
     for opt, kind in FAIL_OPTIONS.items():
-        default = REMARK_5_1.get(kind, 0)
+        default = numbers.decimal_text(REMARK_5_1.get(kind, 0))
         p.add_argument(f"--fail-{opt}", default=None, metavar="P",
                        help=f"failure probability of {kind} in [0, 1] (default {default})")
     p.add_argument("--recover", choices=("none", "replan"), default="none",

@@ -15,7 +15,7 @@ from ..errors import FormatError, ModelError
 from ..numbers import decimal_text, to_fraction
 from ..result import Plan
 from .car import Car, Run
-from .failures import FAIL_OPTIONS, REMARK_5_1, FailureModel
+from .failures import REMARK_5_1, FailureModel
 from .mission import SimMission, check_system, prepare
 from .recovery import recovery_policy
 from .trials import run_trials, trial_rng

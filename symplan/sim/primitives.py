@@ -28,7 +28,7 @@ from typing import Mapping
 
 from ..errors import ModelError
 from ..numbers import to_fraction
-from ..systems.roads import Leg, RoadNetwork
+from ..systems.roads import Leg, RoadNetwork, StateInfo
 from .kinds import KINDS
 
 __all__ = ["KINDS", "Primitive", "Timing", "PrimitiveTable", "path_points"]
@@ -118,7 +118,7 @@ class PrimitiveTable:
         self._moves = moves
 
     @cached_property
-    def states(self) -> dict[str, object]:
+    def states(self) -> dict[str, StateInfo]:
         """``name -> StateInfo`` of every state of the compiled system."""
         return {st.name: st for st in self.net.states}
 
