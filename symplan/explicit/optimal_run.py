@@ -165,9 +165,16 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     """Return an optimal run of ``system`` accepted by ``automaton`` for the cost mode ``cost``.
 
     ``cost``: ``"suffix"`` minimizes C, ``"run"`` minimizes C′, ``"lex"`` minimizes C′ among the
-    runs of minimum C. Options: ``initial_limit`` (first Dijkstra radius, in integer weight units),
-    ``chunk_bytes`` (memory for dense distance rows per batch). Raises ``Infeasible`` when no
-    reachable accepting cycle passes π.
+    runs of minimum C. The answer never depends on the options, only the time does:
+    ``initial_limit`` (first segment-search radius in integer weight units, default 2 × the
+    largest weight), ``dense_entries`` (use per-source scipy Dijkstra while n_S × |segment graph|
+    is at most this, default 2**22; else the layered pair search), ``chunk_bytes`` (memory for
+    scipy's dense distance rows per batch, default 256 MiB).
+
+    Raises ``Infeasible`` when no reachable accepting cycle passes π, ``ResourceLimit`` when the
+    integer weights are too large for exact float64 distances (total ≥ 2**53). ``stats`` holds
+    ``backend`` ("numpy" for the layered search, "scipy" otherwise), sizes, ``limit_rounds`` and
+    ``seconds`` per phase (product, search, witness).
     """
     if cost not in COST_MODES:
         raise ValueError(f"cost must be one of {', '.join(COST_MODES)}, not {cost!r}")

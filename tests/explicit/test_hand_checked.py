@@ -237,3 +237,11 @@ def test_both_segment_backends_agree_on_larger_systems():
             assert (x.cost, x.cost_run, x.prefix, x.suffix) == (y.cost, y.cost_run, y.prefix, y.suffix), seed
             compared += 1
     assert compared >= 20
+
+
+def test_weights_beyond_exact_floats_are_refused_cleanly():
+    from symplan.errors import ResourceLimit
+
+    ts = system({"a": ("upload",), "b": ()}, [("a", "b", 2**52), ("b", "a", 2**52 + 1)])
+    with pytest.raises(ResourceLimit, match="2\\*\\*53"):
+        solve(ts, gf_all("upload"), UPLOAD)
