@@ -65,6 +65,8 @@ def new_manager(ap: Sequence[str]):
         bdd = _dd.BDD(memory_estimate=2**26, initial_cache_size=2**10)
     except TypeError:  # dd.autoref takes no such arguments
         bdd = _dd.BDD()
+    # A fixed variable order keeps guards and numbering the same from run to run.
+    bdd.configure(reordering=False)
     if ap:
         bdd.declare(*ap)
     return bdd
@@ -127,10 +129,9 @@ def isop(bdd, lower: Bdd, upper: Bdd, memo: dict) -> tuple[list[tuple[tuple[str,
 def bdd_guard(bdd, u: Bdd, memo: dict | None = None) -> Formula:
     """Return ``u`` as a small sum of products."""
     cover, _ = isop(bdd, u, u, {} if memo is None else memo)
-    order = {v: bdd.level_of_var(v) for c in cover for v, _ in c}
     terms = []
     for cube in cover:
-        lits = sorted(cube, key=lambda lit: order[lit[0]])
+        lits = sorted(cube)
         terms.append(conj(*(Prop(v) if s else neg(Prop(v)) for v, s in lits)) if lits else TRUE)
     return disj(*terms) if terms else FALSE
 
