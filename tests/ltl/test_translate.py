@@ -168,3 +168,21 @@ def test_conjunction_of_recurrences_is_minimal():
     for n in range(1, 6):
         f = " & ".join(f"GF p{i}" for i in range(n))
         assert translate(f).num_states == n + 1
+
+
+def test_one_guard_per_pair_of_states():
+    for f in MISSIONS.values():
+        b = translate(f)
+        pairs = [(s, d) for s, _, d in b.edges]
+        assert len(pairs) == len(set(pairs))
+
+
+def test_without_simplification_the_language_is_the_same():
+    rng = random.Random(77)
+    for _ in range(30):
+        names = ("a", "b", "c")
+        f = random_formula(rng, names, 3)
+        plain, simple = translate(f, simplify=False), translate(f)
+        for _ in range(20):
+            prefix, cycle = random_lasso(rng, names)
+            assert plain.accepts_lasso(prefix, cycle) == simple.accepts_lasso(prefix, cycle), f"seed 77: {f}"
