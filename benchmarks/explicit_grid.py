@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/explicit_grid.py                  # 16, 32, 64 (all modes), density 0.25
     .venv/bin/python benchmarks/explicit_grid.py --sizes 32,64 --modes suffix --repeat 3
     .venv/bin/python benchmarks/explicit_grid.py --compare --sizes 16,32   # Alg. 1 segment phase, 3 ways
+    .venv/bin/python benchmarks/explicit_grid.py --ring 200000             # a long-cycle stress case
 
 Prints one Markdown row per (grid, mode): system and product sizes, the phase times of
 ``symplan.explicit.solve`` (product, segment search, witness) and the total wall time, best of
@@ -38,9 +39,12 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--compare", action="store_true",
                     help="time the segment phase alone: layered search, per-source scipy, the paper's join over F")
+    ap.add_argument("--ring", type=int, default=0, help="instead, a ring of this many states with chords, GF p")
     args = ap.parse_args()
     if args.compare:
         return compare(args)
+    if args.ring:
+        return ring(args.ring)
 
     t = time.perf_counter()
     automaton = translate(FORMULA)
@@ -71,6 +75,25 @@ def main() -> None:
                   f"| {lasso.stats['limit_rounds']} | {s['product']:.3f} | {s['search']:.3f} | {s['witness']:.3f} "
                   f"| {wall:.3f} | {first:.3f} |", flush=True)
         print(f"<!-- grid {n}: system built in {t_build:.2f} s -->")
+
+
+def ring(n: int) -> None:
+    """Time a ring q_i → q_{i+1} (1) with chords q_i → q_{i+7} (5) every 3rd state, p every 1000th."""
+    from fractions import Fraction
+
+    from symplan.systems.ts import WeightedTS
+
+    labels = tuple(frozenset({"p"}) if i % 1000 == 0 else frozenset() for i in range(n))
+    edges = sorted([(i, (i + 1) % n, Fraction(1)) for i in range(n)]
+                   + [(i, (i + 7) % n, Fraction(5)) for i in range(0, n, 3)])
+    system = WeightedTS(tuple(f"s{i}" for i in range(n)), 0, labels, tuple(edges))
+    automaton, pi = translate("GF p"), parse("p")
+    system.integer_weights  # the system's own cached view, not the engine's time
+    for mode in ("suffix", "run", "lex"):
+        t = time.perf_counter()
+        lasso = solve(system, automaton, pi, mode)
+        print(f"ring {n} {mode}: C {lasso.cost} C′ {lasso.cost_run}, {time.perf_counter() - t:.3f} s, "
+              f"rounds {lasso.stats['limit_rounds']}, {lasso.stats['seconds']}", flush=True)
 
 
 def compare(args) -> None:
