@@ -383,25 +383,3 @@ def reduce(b: Buchi) -> Buchi:
     """Return an automaton with the language of ``b`` and usually fewer states and edges."""
     return to_buchi(simulation_reduce(from_buchi(b)))
 
-
-def normalize_acceptance(g: Graph, transient_accepting: bool = True) -> Graph:
-    """Set the acceptance where it cannot matter, so that more states simulate each other.
-
-    Edges outside every accepting component's cycles get all marks (generalized); states on no
-    cycle become accepting (state-based) or not, per ``transient_accepting``.
-    """
-    comp, good = scc_info(g)
-    if g.accepting is None:
-        full = (1 << g.num_marks) - 1
-        edges = tuple(
-            (s, lb, m if comp[s] == comp[d] else full, d) for s, lb, m, d in g.edges
-        )
-        return replace(g, edges=edges)
-    cyclic = set()
-    for s, _, _, d in g.edges:
-        if comp[s] == comp[d]:
-            cyclic.add(s)
-    acc = {s for s in g.accepting if s in cyclic}
-    if transient_accepting:
-        acc |= set(range(g.num_states)) - cyclic
-    return replace(g, accepting=frozenset(acc))
