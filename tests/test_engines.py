@@ -124,3 +124,9 @@ def test_unknown_cost_mode_is_rejected(engine):
     automaton, pi = mission("GF gather", "upload")
     with pytest.raises(ValueError, match="suffix"):
         engine(FIG2, automaton, pi, "average")
+
+
+def test_a_temporal_pi_is_rejected(engine):
+    automaton, _ = mission("GF gather", "upload")
+    with pytest.raises(ValueError, match="propositional"):
+        engine(FIG2, automaton, parse("F upload"))

@@ -35,3 +35,20 @@ def test_dynamic_reordering_is_used_when_asked_and_changes_no_answer():
     reordered = solve(FIG2, AUTOMATON, PI, "lex", backend="cudd", reordering=True)
     assert reordered.stats["reordering"] is True
     assert (reordered.cost, reordered.cost_run) == (plain.cost, plain.cost_run)
+
+
+def test_autoref_managers_are_released_without_reference_cycles():
+    """dd.autoref refuses to be garbage-collected before its nodes: the engine must leave no cycles."""
+    import gc
+
+    from symplan.errors import Infeasible
+
+    gc.collect()
+    gc.disable()
+    try:
+        solve(FIG2, AUTOMATON, PI, "lex", backend="autoref")
+        with pytest.raises(Infeasible):
+            solve(FIG2, AUTOMATON, parse("gather & upload"), backend="autoref")
+        assert gc.collect() == 0
+    finally:
+        gc.enable()
