@@ -9,6 +9,7 @@ process from outside; this side measures the phases from inside.
 from __future__ import annotations
 
 import json
+import os
 import resource
 import sys
 import time
@@ -28,6 +29,9 @@ def _set_memory_limit(megabytes: int | None) -> None:
     if megabytes:
         limit = int(megabytes) * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+        # OpenBLAS reserves buffers per thread at import; under an address-space limit that alone
+        # can fail or hang. The engines do no BLAS work, so one thread costs nothing.
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def _build(request: dict[str, Any]):
@@ -75,6 +79,12 @@ def execute(request: dict[str, Any]) -> dict[str, Any]:
         from .ltl.translate import translate
 
         importlib.import_module(f"symplan.{request['engine']}")
+    except MemoryError as err:
+        return {"status": "memory", "message": f"out of memory while importing: {err}"}
+    except (ImportError, OSError) as err:
+        # A shared library that cannot be mapped under the address-space limit is out of memory too.
+        status = "memory" if request.get("memory_mb") else "error"
+        return {"status": status, "message": f"{type(err).__name__} while importing: {err}"}
     except Exception as err:
         return {"status": "error", "message": f"{type(err).__name__}: {err}"}
     wall0, cpu0 = time.perf_counter(), time.process_time()

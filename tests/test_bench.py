@@ -35,7 +35,7 @@ def test_a_run_over_its_time_limit_is_killed_and_reported_as_timeout():
 
 
 def test_a_run_over_its_memory_limit_is_reported_as_memory():
-    row = run_one(BenchRun(grid=32, mission="A", engine="explicit", timeout=60, memory_mb=300))
+    row = run_one(BenchRun(grid=128, mission="A", engine="explicit", timeout=60, memory_mb=250))
     assert row["status"] == "memory", row["message"]
 
 
