@@ -31,8 +31,9 @@ initial states) exact: the bottleneck is over *segments*, the first piece up to 
 and the cycle may be entered at any of its states.
 
 **lex** (Remark 4.12 (ii)): minimize C′ among the runs with C = C*. A run has C = C* iff from some
-point on all its segments are ≤ C* and it meets F infinitely often, i.e. it ends in a good cycle
-of H_C* (the argument above with b = C* on the tail). Let Good = the S-states on a good cycle of
+point on all its segments are ≤ C* (weights are integer multiples of one unit, so lim sup ≤ C*
+means eventually ≤ C*) and it meets F infinitely often, i.e. it ends in a good cycle of H_C*
+(the argument above with b = C* on the tail). Let Good = the S-states on a good cycle of
 H_C* (the SCCs of H_C* that contain a d1 ≤ C* edge). Then min C′ = min{b ≥ C* : Good is reachable
 in H_b from Start}: the lead-in's segments are ≤ b, the cycle's are ≤ C* ≤ b, and the same two
 inclusions as for **run** prove it. Both searches are monotone in b, so ``bottleneck`` binary
