@@ -22,6 +22,13 @@ from ..errors import ResourceLimit
 
 __all__ = ["Manager", "BACKENDS", "resource_guard"]
 
+# Imported with the engine, not inside the first plan: ``dd.cudd`` takes ~0.3 s to load, which
+# is not planning time.
+try:
+    from dd import cudd as _cudd
+except ImportError:  # a dd built without CUDD: the pure-Python backend remains
+    _cudd = None
+
 BACKENDS = ("cudd", "autoref")
 #: CUDD's memory ceiling unless the caller gives one: large problems fail cleanly instead of
 #: taking the whole (shared) machine.
@@ -47,19 +54,12 @@ class Manager:
     def __init__(self, backend: str | None = None, reordering: bool | None = None,
                  max_memory: int | None = None, size_hint: int = 0):
         if backend is None:
-            try:
-                module = importlib.import_module("dd.cudd")
-                backend = "cudd"
-            except ImportError:
-                module = importlib.import_module("dd.autoref")
-                backend = "autoref"
-        elif backend in BACKENDS:
-            try:
-                module = importlib.import_module(f"dd.{backend}")
-            except ImportError as e:
-                raise ResourceLimit(f"BDD backend {backend!r} is not available: {e}") from None
-        else:
+            backend = "cudd" if _cudd is not None else "autoref"
+        if backend not in BACKENDS:
             raise ValueError(f"unknown BDD backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        if backend == "cudd" and _cudd is None:
+            raise ResourceLimit("BDD backend 'cudd' is not available (dd was built without dd.cudd); use backend='autoref'")
+        module = _cudd if backend == "cudd" else importlib.import_module("dd.autoref")
         self.backend = backend
         self.reordering = bool(reordering)
         if backend == "cudd":
