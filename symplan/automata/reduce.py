@@ -33,7 +33,7 @@ from .simulation import simulation_classes
 
 __all__ = [
     "Graph", "new_manager", "from_buchi", "to_buchi", "trim", "merge_parallel", "sccs", "scc_info",
-    "simulation_reduce", "reduce",
+    "simulation_reduce", "reduce", "clear_transient_marks",
 ]
 
 Bdd = Any
@@ -383,3 +383,12 @@ def reduce(b: Buchi) -> Buchi:
     """Return an automaton with the language of ``b`` and usually fewer states and edges."""
     return to_buchi(simulation_reduce(from_buchi(b)))
 
+
+
+def clear_transient_marks(g: Graph) -> Graph:
+    """Remove the marks of edges between components: no run takes them infinitely often."""
+    if g.accepting is not None:
+        return g
+    comp, _ = scc_info(g)
+    edges = tuple((s, lb, m if comp[s] == comp[d] else 0, d) for s, lb, m, d in g.edges)
+    return merge_parallel(replace(g, edges=edges))

@@ -15,7 +15,7 @@ initial states, q0 initial.
 from __future__ import annotations
 
 from ...automata.buchi import Buchi
-from ...automata.reduce import Graph, new_manager, simulation_reduce, to_buchi
+from ...automata.reduce import Graph, clear_transient_marks, new_manager, simulation_reduce, to_buchi, trim
 from ..normal import nnf, simplify as simplify_ltl
 from ..syntax import And, Finally, Formula, Globally, Next, Or, conj, disj, props
 from .alternating import build_alternating
@@ -84,6 +84,6 @@ def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool 
     gba = build_generalized(vwaa, max_states)
     g = Graph(bdd, ap, len(gba.states), gba.initial, gba.edges, gba.num_marks, None)
     # Reverse simulation pays on the Büchi automaton, hardly on the generalized one.
-    g = simulation_reduce(g, reverse=False)
+    g = simulation_reduce(clear_transient_marks(trim(g)), reverse=False)
     g = degeneralize_best(g, max_states, simulation_reduce)
     return to_buchi(g)
