@@ -1,15 +1,17 @@
 """Shrink Büchi automata without changing their language.
 
-The reductions work on ``Graph``, a mutable-free working form whose edge labels are BDDs
+The reductions work on ``Graph``, an immutable working form whose edge labels are BDDs
 (``dd.cudd`` when it imports, else ``dd.autoref``) and whose edges may carry generalized
 acceptance marks, so the same code serves the translator's generalized automaton and the final
 state-based one:
 
 - ``trim``: drop states that are unreachable or cannot reach an accepting cycle;
 - ``merge_parallel``: one label per (source, marks, target);
+- ``clear_transient_marks``: no marks on edges between components (they cannot repeat);
 - ``simulation_reduce``: quotient by direct-simulation equivalence, prune edges into states
   simulated by a sibling ("little brothers"), drop initial states simulated by another, then
-  quotient by reverse-simulation equivalence; repeated while it helps.
+  quotient by reverse-simulation equivalence; repeated while it helps. (Delayed simulation
+  was tried and merged nothing more on our benchmarks, so it is not here.)
 
 ``reduce(buchi)`` applies them to a ``Buchi``; ``to_buchi`` writes guards back as small
 sums of products (Minato–Morreale irredundant covers of the label BDDs).
