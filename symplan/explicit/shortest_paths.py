@@ -107,16 +107,13 @@ class SegmentGraph:
         One Dijkstra per S-state, ``chunk_bytes`` of dense distance rows at a time.
         """
         chunk = max(1, int(chunk_bytes // (8 * max(self.size, 1))))
-        parts = []
         cols = np.concatenate([self.sink0, self.sink1])
+        a0, b0, c0, a1, b1, c1 = ([] for _ in range(6))
         for lo in range(0, self.ns, chunk):
             idx = self.source_node[lo : lo + chunk]
-            dist = dijkstra(self.matrix, directed=True, indices=idx, limit=limit)
-            sub = dist[:, cols]
-            parts.append((lo, sub[:, : self.ns], sub[:, self.ns :]))
-        a0, b0, c0, a1, b1, c1 = ([] for _ in range(6))
-        for lo, s0, s1 in parts:
-            both = np.minimum(s0, s1)
+            sub = dijkstra(self.matrix, directed=True, indices=idx, limit=limit)[:, cols]
+            s0, s1 = sub[:, : self.ns], sub[:, self.ns :]
+            both = np.minimum(s0, s1)  # to COO at once: no n_S × n_S dense block is kept
             i, j = np.nonzero(np.isfinite(both))
             a0.append(i + lo), b0.append(j), c0.append(both[i, j])
             i, j = np.nonzero(np.isfinite(s1))
