@@ -15,12 +15,9 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "explicit"))
-sys.path.insert(0, str(Path(__file__).resolve().parent / "ltl"))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from ltl_random import random_formula  # noqa: E402
-from randomized import PIS, random_buchi, random_system  # noqa: E402
+from tests.symbolic.random_instances import PIS, random_buchi, random_formula, random_system  # noqa: E402
 
 from symplan.errors import Infeasible, ResourceLimit  # noqa: E402
 from symplan.explicit import solve as explicit_solve  # noqa: E402
@@ -36,11 +33,11 @@ KEY = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lam
 def instance(seed: int):
     """Return (system, automaton, pi, formula or None) for ``seed``; formula instances come after the automata."""
     rng = random.Random(seed)
-    system = random_system(rng, 2, 6, 3)
+    system = random_system(rng)
     pi = rng.choice(PIS)
     if seed < AUTOMATA:
         return system, random_buchi(rng), pi, None
-    formula = random_formula(rng, ("p", "q"), 3)
+    formula = random_formula(rng)
     try:
         return system, translate(specification(formula, pi), max_states=300), pi, formula
     except ResourceLimit:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
-__all__ = ["reachable", "until", "fair_states", "first_visits", "fair_segment_states", "backward_rings",
+__all__ = ["reachable", "until", "fair_states", "FirstVisits", "fair_segment_states", "backward_rings",
            "bounded_pre"]
 
 
@@ -56,16 +56,31 @@ def fair_states(g: Any, within: Any, conditions: Sequence[Any]):
         z = z_new
 
 
-def first_visits(g: Any, init: Any, s: Any):
-    """Return the S-states that can be the first S-state of a run from ``init`` (E[¬S U S] forward)."""
-    mgr = g.mgr
-    before = init & ~s
-    frontier = before
-    while frontier != mgr.false:
-        mgr.counters.fixpoint_iterations += 1
-        frontier = g.post(frontier) & ~s & ~before
-        before |= frontier
-    return (init & s) | (g.post(before) & s)
+class FirstVisits:
+    """The S-states that can be the first S-state of a run from ``init`` (E[¬S U S] forward), found lazily.
+
+    ``meet(target)`` explores forward through non-S states only until a first visit inside
+    ``target`` turns up (or nothing is left): the threshold probes ask with growing targets, and
+    the exploration they share stops near the initial state when the answer is yes.
+    """
+
+    def __init__(self, g: Any, init: Any, s: Any):
+        self.g, self.s = g, s
+        self.found = init & s
+        self.before = self.frontier = init & ~s
+
+    def meet(self, target: Any):
+        """Return the first visits found inside ``target`` (empty only when there are none)."""
+        mgr = self.g.mgr
+        if target == mgr.false:
+            return target
+        while self.found & target == mgr.false and self.frontier != mgr.false:
+            mgr.counters.fixpoint_iterations += 1
+            step = self.g.post(self.frontier)
+            self.found |= step & self.s
+            self.frontier = step & ~self.s & ~self.before
+            self.before |= self.frontier
+        return self.found & target
 
 
 def fair_segment_states(g: Any, start: Any):

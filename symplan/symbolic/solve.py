@@ -26,7 +26,7 @@ from ..ltl.syntax import Formula
 from ..result import COST_MODES, Lasso
 from ..systems.ts import WeightedTS
 from .encoding import ExplicitEncoding, SystemEncoding
-from .fixpoints import backward_rings, fair_segment_states, fair_states, first_visits, reachable
+from .fixpoints import FirstVisits, backward_rings, fair_segment_states, fair_states, reachable
 from .layout import Layout
 from .manager import Manager, resource_guard
 from .product import Product
@@ -111,8 +111,8 @@ class _Solver:
             # a minimum-cost segment visits each reachable product state at most once
             upper = max(1, mgr.count(self.reach, self.layout.state_bits)) * max(p.weights)
             search = partial(least_integer_threshold, segments, upper=upper)
-        # The first π-visits matter only where the transient counts (run, lex).
-        first = first_visits(p, p.initial, p.pi) & s if self.cost != "suffix" else None
+        # First π-visits (the transient counts for run and lex), explored only as far as asked.
+        first = FirstVisits(p, p.initial, p.pi)
 
         def fair_cycle_exists(g: Any, warm: Any):
             return _nonempty(mgr, fair_segment_states(g, s if warm is None else warm))
@@ -125,20 +125,20 @@ class _Solver:
             want = (tau, None)
         elif self.cost == "run":
             def holds(g: Any, warm: Any):
-                w = fair_segment_states(g, s if warm is None else warm)
-                return w if w & first != mgr.false else None
+                w = fair_segment_states(g, s if warm is None else warm[0])
+                return (w, hit) if (hit := first.meet(w)) != mgr.false else None
 
-            b, _, w = search(holds, lower=0)
+            b, _, (w, hit) = search(holds, lower=0)
             self._lap("threshold")
             table, (g,) = self._graphs(w, b)
-            prefix, suffix = self._compose(table, [pick_state(p, first & w)], b, g, w)
+            prefix, suffix = self._compose(table, [pick_state(p, hit & s)], b, g, w)
             want = (None, b)
         else:
             tau, _, w_star = search(fair_cycle_exists, lower=0)
 
             def reaches(g: Any, warm: Any):
                 rings = backward_rings(g, w_star, s)
-                hit = first & _union(mgr, rings)
+                hit = first.meet(_union(mgr, rings))
                 return (rings, hit) if hit != mgr.false else None
 
             b, _, (rings, hit) = search(reaches, lower=tau)
