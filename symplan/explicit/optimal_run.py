@@ -137,19 +137,44 @@ def _first_pi(prod: Product, graph: SegmentGraph):
 
 
 class _Expander:
-    """Expand S-edges into product segments, one Dijkstra per distinct source (cached)."""
+    """Expand S-edges into product segments, one Dijkstra per distinct source (cached).
 
-    def __init__(self, graph: SegmentGraph, limit: float):
-        self.graph, self.limit, self.trees = graph, limit, {}
+    With the layered search at hand, each Dijkstra runs on the subgraph of the nodes it settled
+    for that source (everything within the limit, so every minimum segment ≤ the limit), which
+    avoids scipy's O(|V|) setup per source; without it, on the whole segment graph.
+    """
+
+    def __init__(self, graph: SegmentGraph, limit: float, layered: LayeredSearch | None = None):
+        self.graph, self.limit, self.layered, self.trees = graph, limit, layered, {}
+
+    def _tree(self, a: int):
+        g = self.graph
+        source = int(g.source_node[a])
+        if self.layered is None:
+            dist, pred = shortest_path_tree(g.matrix, [source], self.limit)
+            return None, dist, pred
+        nodes = self.layered.nodes_of(a)
+        sub = g.matrix[nodes][:, nodes]
+        dist, pred = shortest_path_tree(sub, [int(np.searchsorted(nodes, source))], self.limit)
+        return nodes, dist, pred
 
     def segment(self, a: int, b: int, through_f: bool) -> list[int]:
         g = self.graph
         if a not in self.trees:
-            self.trees[a] = shortest_path_tree(g.matrix, [int(g.source_node[a])], self.limit)
-        dist, pred = self.trees[a]
+            self.trees[a] = self._tree(a)
+        nodes, dist, pred = self.trees[a]
         t0, t1 = int(g.sink0[b]), int(g.sink1[b])
-        target = t1 if through_f or dist[t1] < dist[t0] else t0
-        return [g.vertex_of(x) for x in path_to(pred, target)]
+        if nodes is not None:  # to local indices; a sink not settled is not reachable within the limit
+            i0, i1 = np.searchsorted(nodes, [t0, t1])
+            d0 = dist[i0] if i0 < len(nodes) and nodes[i0] == t0 else np.inf
+            d1 = dist[i1] if i1 < len(nodes) and nodes[i1] == t1 else np.inf
+            target = i1 if through_f or d1 < d0 else i0
+            path = nodes[path_to(pred, int(target))]
+        else:
+            target = t1 if through_f or dist[t1] < dist[t0] else t0
+            path = np.asarray(path_to(pred, target))
+        base = 2 * g.n
+        return np.where(path < base, path // 2, g.s_vertices[np.maximum(path - base, 0) // 2]).tolist()
 
     def walk(self, s_path, f_segment: int | None = None, closed: bool = False) -> list[int]:
         """Return the product vertices of consecutive segments along ``s_path`` (last one excluded)."""
@@ -233,7 +258,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
         raise Infeasible()  # a fair cycle exists, so this means π-free leads only; kept for safety
 
     t = time.perf_counter()
-    run = _assemble(prod, graph, plan, min(lim, plan.value) + 0.5, cost, starts, leads)  # no segment is longer
+    run = _assemble(prod, graph, layered, plan, min(lim, plan.value) + 0.5, cost, leads)  # no segment is longer
     seconds["witness"] = time.perf_counter() - t
     prefix_v, suffix_v = _tuck(*run)
     prefix = tuple(int(prod.system[v]) for v in prefix_v)
@@ -261,9 +286,9 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     )
 
 
-def _assemble(prod: Product, graph: SegmentGraph, plan: SCycle, limit: float, cost: str, starts, leads):
+def _assemble(prod: Product, graph: SegmentGraph, layered, plan: SCycle, limit: float, cost: str, leads):
     """Return (prefix, suffix) as product vertices for the S-graph ``plan``."""
-    ex = _Expander(graph, limit)
+    ex = _Expander(graph, limit, layered)
     cycle = ex.walk(plan.cycle, plan.f_segment, closed=True)
     if cost == "suffix":
         dist, pred = shortest_path_tree(_plain(prod), prod.initial)

@@ -228,6 +228,12 @@ class LayeredSearch:
                     heapq.heappush(self.heap, value)
                 bucket.append(part)
 
+    def nodes_of(self, a: int) -> np.ndarray:
+        """Return the sorted segment-graph nodes settled for the search from S-index ``a``."""
+        lo, hi = a * self.size, (a + 1) * self.size
+        parts = [run[np.searchsorted(run, lo):np.searchsorted(run, hi)] - lo for run in self.settled.runs]
+        return np.sort(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
+
     def segments(self) -> Segments:
         """Return the segments settled so far (all of cost ≤ the last ``advance`` limit)."""
         g, size, base = self.graph, self.size, self.sink_base
