@@ -24,26 +24,13 @@ import platform
 import sys
 import time
 
+from symplan.cases import load_missions
 from symplan.ltl.parse import parse
 from symplan.ltl.translate import translate
 
-PI = "(u1 | u2)"
-GATHER = "(g1 | g2 | g3)"
-B_CLAUSE = f"G({PI} -> X((!u1 & !u2) U {GATHER}))"
-D_CLAUSE = f"G({GATHER} -> X(!{GATHER} U {PI}))"
-_A = f"GF {GATHER} & GF {PI}"
-_C = f"GF g1 & GF g2 & GF g3 & GF {PI} & {B_CLAUSE}"
-_D = f"{_C} & {D_CLAUSE}"
-MISSIONS = {
-    "A": _A,
-    "B": f"{_A} & {B_CLAUSE}",
-    "C": _C,
-    "D": _D,
-    "E": "((!g1 & !g2) U g3) & G(g3 -> X((!g2 & !g3) U (g1 & X((!g1 & !g3) U (g2 & X((!g1 & !g2) U g3))))))"
-         f" & {B_CLAUSE} & {D_CLAUSE} & GF {PI}",
-    "F": f"{_D} & G !(i4 & X i2)",
-    "G": f"{_D} & G(g3 -> (!u1 U u2))",
-}
+# The paper's missions A–G (§5.2, formula (1) form, π = u1 ∨ u2): encodings/missions.toml is
+# their one source.
+MISSIONS = {m.case: m.formula for m in load_missions().cases}
 LTL2BA_MISSIONS = {"A": 3, "B": 7, "C": 11, "D": 18, "E": 49, "F": 36, "G": 27}
 SPOT_MISSIONS = {"A": 3, "B": 5, "C": 10, "D": 12, "E": 37, "F": 24, "G": 16}
 

@@ -6,6 +6,7 @@ import random
 
 import pytest
 
+from symplan.cases import load_missions
 from symplan.errors import LTLSyntaxError
 from symplan.ltl.lasso import holds_on_lasso
 from symplan.ltl.parse import MAX_DEPTH, parse, parse_propositional
@@ -211,23 +212,9 @@ def test_parse_propositional_rejects_temporal_operators(text, op, column):
 
 
 # The paper's missions (section 5.2), in formula (1) form φ = ϕ ∧ GF π with π = u1 ∨ u2.
-PI = "(u1 | u2)"
-GATHER = "(g1 | g2 | g3)"
-UPLOAD_AFTER_GATHER = f"G({PI} -> X((!u1 & !u2) U {GATHER}))"
-GATHER_THEN_UPLOAD = f"G({GATHER} -> X(!{GATHER} U {PI}))"
-PHI_A = f"GF {GATHER} & GF {PI}"
-PHI_C = f"GF g1 & GF g2 & GF g3 & GF {PI} & {UPLOAD_AFTER_GATHER}"
-PHI_D = f"{PHI_C} & {GATHER_THEN_UPLOAD}"
-MISSIONS = {
-    "A": PHI_A,
-    "B": f"{PHI_A} & {UPLOAD_AFTER_GATHER}",
-    "C": PHI_C,
-    "D": PHI_D,
-    "E": f"(!g1 & !g2) U g3 & G(g3 -> X((!g2 & !g3) U (g1 & X((!g1 & !g3) U (g2 & X((!g1 & !g2) U g3))))))"
-         f" & {UPLOAD_AFTER_GATHER} & {GATHER_THEN_UPLOAD} & GF {PI}",
-    "F": f"{PHI_D} & G!(i4 & X i2)",
-    "G": f"{PHI_D} & G(g3 -> (!u1 U u2))",
-}
+# The paper's missions A–G (§5.2, formula (1) form, π = u1 ∨ u2): encodings/missions.toml is
+# their one source.
+MISSIONS = {m.case: m.formula for m in load_missions().cases}
 
 
 @pytest.mark.parametrize("case", sorted(MISSIONS))
