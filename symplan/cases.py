@@ -20,6 +20,7 @@ else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
 from .errors import FormatError, SymplanError
+from .textfile import read_text
 from .systems.roads import UNITS
 from .systems.ts import WeightedTS
 
@@ -177,10 +178,7 @@ def load_missions(path: str | Path | None = None) -> MissionSet:
     """Read the missions file (default: ``encodings/missions.toml``) and return its cases."""
     source = Path(path) if path is not None else encodings_dir() / "missions.toml"
     where = str(source)
-    try:
-        text = source.read_text(encoding="utf-8")
-    except OSError as err:
-        raise FormatError(f"cannot read the file: {err.strerror or err}", where) from None
+    text = read_text(source)
     try:
         doc = tomllib.loads(text, parse_float=Decimal)
     except tomllib.TOMLDecodeError as err:

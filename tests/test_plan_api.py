@@ -11,7 +11,7 @@ import pytest
 import symplan
 from symplan.automata.buchi import Buchi
 from symplan.errors import Infeasible, ModelError, UnknownPropositionError, VerificationError
-from symplan.ltl.syntax import TRUE, Not, Prop, evaluate
+from symplan.ltl.syntax import Not, Prop, evaluate
 from symplan.result import Lasso
 from symplan.systems import load_system
 from symplan.ltl.parse import parse

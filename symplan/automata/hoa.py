@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import FormatError
+from ..textfile import read_text
 from ..ltl.syntax import FALSE, TRUE, Formula, Not, Prop, conj
 from .buchi import Buchi
 from .guards import GuardParser, Spelling, Token, describe, print_guard
@@ -489,9 +490,4 @@ def read_hoa(text: str, where: str = "<hoa>") -> Buchi:
 
 def load_hoa(path: str | Path) -> Buchi:
     """Read the HOA v1 automaton in the file ``path``."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise FormatError(f"cannot read the file: {err}", where=str(path)) from None
-    return read_hoa(text, where=str(path))
+    return read_hoa(read_text(path), where=str(path))

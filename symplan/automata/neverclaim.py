@@ -26,6 +26,7 @@ from itertools import product
 from pathlib import Path
 
 from ..errors import FormatError
+from ..textfile import read_text
 from ..ltl.syntax import FALSE, TRUE, Formula, Prop, conj, disj, evaluate, neg, props
 from .buchi import Buchi
 from .guards import GuardParser, Spelling, Token, describe, print_guard
@@ -447,9 +448,4 @@ def read_never_claim(text: str, where: str = "<never claim>") -> Buchi:
 
 def load_never_claim(path: str | Path) -> Buchi:
     """Read the never claim in the file ``path``."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise FormatError(f"cannot read the file: {err}", where=str(path)) from None
-    return read_never_claim(text, where=str(path))
+    return read_never_claim(read_text(path), where=str(path))

@@ -24,6 +24,7 @@ from typing import Any
 
 from .. import numbers
 from ..errors import FormatError, ModelError
+from ..textfile import read_text
 from .builder import DuplicateEdgeWarning, SystemBuilder, edge_name
 from .ts import WeightedTS
 
@@ -154,15 +155,7 @@ def _show(value: Any) -> str:
 
 def load_system(path: str | os.PathLike) -> WeightedTS:
     """Read the system in the JSON file ``path`` (see the module docstring for the format)."""
-    where = os.fspath(path)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as err:
-        raise FormatError(f"cannot read the file: {err.strerror or err}", where) from None
-    except UnicodeDecodeError as err:
-        raise FormatError(f"not UTF-8 text (byte {err.start})", where) from None
-    return read_system(text, where)
+    return read_system(read_text(path), os.fspath(path))
 
 
 def system_to_json(ts: WeightedTS) -> dict[str, Any]:

@@ -67,6 +67,7 @@ else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
 from ..errors import FormatError, ModelError
+from ..textfile import read_text
 from ..numbers import decimal_text, to_fraction
 from .builder import SystemBuilder
 from .ts import WeightedTS
@@ -689,11 +690,4 @@ def read_roads(text: str, where: str = "<roads>") -> RoadNetwork:
 
 def load_roads(path: str | Path) -> RoadNetwork:
     """Return the road network in the TOML file at ``path``."""
-    where = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as err:
-        raise FormatError(f"cannot read the file: {err.strerror or err}", where) from None
-    except UnicodeDecodeError as err:
-        raise FormatError(f"not UTF-8 text (byte {err.start})", where) from None
-    return read_roads(text, where)
+    return read_roads(read_text(path), str(path))
