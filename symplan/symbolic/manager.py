@@ -34,6 +34,8 @@ BACKENDS = ("cudd", "autoref")
 #: taking the whole (shared) machine.
 DEFAULT_MAX_MEMORY = 2 * 1024**3
 SMALL_MEMORY, LARGE_MEMORY, SMALL_PROBLEM = 64 * 1024**2, 1024**3, 10**5
+#: measured: a dd.autoref node costs ~400 bytes of Python memory.
+AUTOREF_BYTES_PER_NODE = 400
 
 
 @dataclass
@@ -75,6 +77,8 @@ class Manager:
             self.bdd = module.BDD()
             self.bdd.configure(reordering=self.reordering)
             self._and_exists = None
+            # autoref has no memory ceiling of its own: count its nodes against the same limit.
+            self._max_nodes = (max_memory or DEFAULT_MAX_MEMORY) // AUTOREF_BYTES_PER_NODE
         self.counters = Counters()
 
     @property
@@ -90,6 +94,10 @@ class Manager:
         self.counters.image_ops += 1
         if self._and_exists is not None:
             return self._and_exists(u, v, qvars)
+        if len(self.bdd) > self._max_nodes:
+            self.bdd.collect_garbage()
+            if len(self.bdd) > self._max_nodes:
+                raise MemoryError("dd.autoref node limit")
         return self.bdd.exist(qvars, u & v)
 
     def exist(self, qvars: Iterable[str], u: Any):
@@ -137,9 +145,16 @@ def resource_guard(what: str, max_memory: int | None = None) -> Iterator[None]:
         yield
     except (MemoryError, ValueError, RuntimeError) as e:
         if _is_memory_error(e):
-            mib = (max_memory or DEFAULT_MAX_MEMORY) / 1024**2
             raise ResourceLimit(
-                f"{what}: the BDD manager ran out of memory (limit {mib:g} MiB); "
+                f"{what}: the BDD manager ran out of memory (limit {_bytes(max_memory or DEFAULT_MAX_MEMORY)}); "
                 "pass a larger max_memory= or use the explicit engine"
             ) from None
         raise
+
+
+def _bytes(n: int) -> str:
+    """Return ``n`` bytes in the largest binary unit that keeps it at least 1 (``16 MiB``)."""
+    for unit, size in (("GiB", 1024**3), ("MiB", 1024**2), ("KiB", 1024)):
+        if n >= size:
+            return f"{n / size:g} {unit}"
+    return f"{n} bytes"

@@ -38,3 +38,13 @@ class Mirror(SystemEncoding):
 def test_cudd_memory_exhaustion_is_a_resource_limit():
     with pytest.raises(ResourceLimit, match=r"ran out of memory \(limit 16 MiB\)"):
         solve(Mirror(), Buchi(("s",), {0}, {0}, [(0, TRUE, 0)]), Prop("p"), backend="cudd", max_memory=16 * 1024**2)
+
+
+def test_autoref_node_count_is_held_to_the_memory_limit():
+    from symplan.ltl.syntax import Not
+    from tests.symbolic.test_encoding import Ring
+
+    gf_home = Buchi(("wait", "seen"), {0}, {1}, [(s, Prop("home"), 1) for s in (0, 1)] + [(s, Not(Prop("home")), 0) for s in (0, 1)])
+    with pytest.raises(ResourceLimit, match=r"limit 40 KiB"):
+        solve(Ring(64), gf_home, Prop("home"), backend="autoref", max_memory=40 * 1024)
+    assert solve(Ring(64), gf_home, Prop("home"), backend="autoref").cost == 32
