@@ -2,13 +2,15 @@
 
     reach      Reach = μX. Init ∪ Post(X)
     fair       Fair  = Emerson–Lei over {F, S} inside Reach; empty → ``Infeasible`` at once
-    threshold  the pair table of segments between S-states (S = π ∩ Fair), and the least τ
-               (exponential then binary search) for the cost mode:
+    threshold  segments between S-states (S = π ∩ Fair) — the pair table (``pairs``) or a bounded
+               search per fixpoint step (``seg``) — and the least τ (exponential then binary
+               search) for the cost mode:
                  suffix  C:  a fair cycle of segments ≤ τ            (W(τ) ≠ ∅)
                  run     C′: a first π-visit inside W(τ)              (the time before it is free)
                  lex     C′ among the C-optimal runs: τ* for C, then the least b ≥ τ* such that a
                          first π-visit reaches W(τ*) by segments ≤ b
     witness    onion rings → S-cycle (first segment through F) → concrete segments → prefix
+               (``seg`` builds a pair table for this, from the fixpoint's states only, up to τ)
 
 C and C′ of the returned run are recomputed from its states and must equal the thresholds found.
 """
