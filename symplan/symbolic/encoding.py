@@ -18,6 +18,8 @@ What an encoding provides (all BDDs over the ``layout`` it is given):
     num_states        the declared number of system states |Q| (``product_states`` = |Q|·|S|)
     weight_scale      ``Fraction``: system weight = integer weight × scale
     propositions      the propositions some state carries
+    bit_order         optional: the system bits ``(field, level)`` top of the order first (default
+                      ``None``: all fields interleaved by significance, least significant bits aligned)
     valid(layout)     the codes that are states (default: all codes)
     initial(layout)   the initial state(s), over ``cur`` bits
     label(layout, p)  the states where proposition ``p`` holds, over ``cur`` bits (false if none)
@@ -90,6 +92,11 @@ class SystemEncoding(ABC):
     @abstractmethod
     def propositions(self) -> frozenset[str]:
         """Return the propositions some state carries."""
+
+    @property
+    def bit_order(self) -> tuple[tuple[str, int], ...] | None:
+        """Return the system bits as ``(field, level)``, top of the variable order first; ``None``: interleave by significance."""
+        return None
 
     def valid(self, layout: Layout):
         """Return the codes that are states (default: every code of the fields)."""

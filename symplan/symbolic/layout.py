@@ -181,9 +181,13 @@ class Layout:
     bdd : the manager (``dd.cudd.BDD`` or ``dd.autoref.BDD``); variables are declared here.
     fields : the system's fields, in the order the encoding lists them.
     buchi_states : number of automaton states (0: no Büchi field).
+    bit_order : optionally, every system bit as ``(field, level)`` (level 0 = least significant),
+        top of the order first, instead of the interleaving by significance; e.g. a grid's
+        heading above its coordinates. Each bit keeps its primed and source copies beside it.
     """
 
-    def __init__(self, bdd: Any, fields: Sequence[Field], buchi_states: int):
+    def __init__(self, bdd: Any, fields: Sequence[Field], buchi_states: int,
+                 bit_order: Sequence[tuple[str, int]] | None = None):
         self.bdd = bdd
         for f in fields:
             if not f.name or f.name.startswith("_") or not f.name.isidentifier():
@@ -197,11 +201,14 @@ class Layout:
         self.fields = self.system_fields + buchi
         self._width = {f.name: f.width for f in self.fields}
         order: list[str] = []
-        top = max(f.width for f in self.system_fields)
-        for level in reversed(range(top)):
-            for f in self.system_fields:
-                if level < f.width:
-                    order += [self.bit(f.name, level, c) for c in _COPIES]
+        if bit_order is None:
+            top = max(f.width for f in self.system_fields)
+            bit_order = [(f.name, level) for level in reversed(range(top)) for f in self.system_fields if level < f.width]
+        wanted = {(f.name, level) for f in self.system_fields for level in range(f.width)}
+        if len(bit_order) != len(wanted) or set(bit_order) != wanted:
+            raise ValueError("bit_order must list every (field, level) of the system's fields exactly once")
+        for name, level in bit_order:
+            order += [self.bit(name, level, c) for c in _COPIES]
         for f in buchi:
             for level in reversed(range(f.width)):
                 order += [self.bit(f.name, level, c) for c in _COPIES]

@@ -84,7 +84,7 @@ class _Solver:
         self.encoding, self.automaton, self.cost, self.method = encoding, automaton, cost, method
         self.clock = time.perf_counter()
         self.mgr = Manager(backend, reordering, max_memory, size_hint=encoding.num_states * automaton.num_states)
-        self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states)
+        self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states, bit_order=encoding.bit_order)
         self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
         self._lap("encode")
 

@@ -114,3 +114,14 @@ def test_unknown_options_are_rejected_with_their_choices():
         solve(Ring(4), GF_HOME, Prop("home"), method="magic")
     with pytest.raises(ModelError, match="SystemEncoding"):
         solve({"states": 3}, GF_HOME, Prop("home"))
+
+
+def test_a_chosen_bit_order_changes_no_answer():
+    class Reversed(Ring):
+        @property
+        def bit_order(self):
+            return tuple(("k", level) for level in range(bits_for(self.n)))  # least significant on top
+
+    for cost in ("suffix", "run", "lex"):
+        a, b = solve(Reversed(9), GF_HOME, Prop("home"), cost), solve(Ring(9), GF_HOME, Prop("home"), cost)
+        assert (a.cost, a.cost_run, a.reachable_states) == (b.cost, b.cost_run, b.reachable_states)

@@ -111,3 +111,12 @@ def test_bad_field_names_are_rejected():
         Layout(mgr.bdd, (Field("x", 2), Field("x", 1)), 1)
     with pytest.raises(ValueError, match="width"):
         Layout(mgr.bdd, (Field("x", 0),), 1)
+
+
+def test_an_encoding_may_choose_its_bit_order():
+    mgr = Manager("cudd")
+    lay = Layout(mgr.bdd, (Field("x", 2), Field("h", 1)), 2, bit_order=[("h", 0), ("x", 0), ("x", 1)])
+    assert lay.order[:9] == ("h0", "h0'", "h0^", "x0", "x0'", "x0^", "x1", "x1'", "x1^")
+    assert [mgr.bdd.level_of_var(v) for v in lay.order] == list(range(len(lay.order)))
+    with pytest.raises(ValueError, match="exactly once"):
+        Layout(Manager("cudd").bdd, (Field("x", 2),), 1, bit_order=[("x", 0)])
