@@ -14,14 +14,14 @@ model is an arithmetic predicate over them, so the BDDs grow with the number of 
 The spec is the value the explicit form (``symplan.systems.grid.explicit_system``) is built from;
 ``tests/systems/test_grid.py`` decodes these relations and compares them edge by edge, per weight.
 
-**Where the heading bits sit.** The engine's ``Layout`` interleaves the fields by bit
-significance, aligned at the least significant bit, so the 2-bit heading field lands near the
-bottom of the order. ``heading_on_top=True`` instead rides the heading as the most significant bit
-of the coordinate fields (``x = (h0, x-bits)``, ``y = (h1, y-bits)``, padded to one width). The
-relation alone is smaller that way when the length tables are irregular (24k against 380k nodes
-per weight on 4096×4096), but the engine's sets are not, and the whole solve is slower: on
-mission A, 128×128 periodic lengths 0.6 s (bottom) against 3.0 s (top), 256×256 aperiodic 17 s
-against 25 s. So the default is the plain layout (fields ``h, x, y``).
+**Where the heading bits sit.** By default the engine's ``Layout`` interleaves the fields by bit
+significance, least significant bits aligned, so the 2-bit heading lands at the bottom of the
+order. ``heading_on_top=True`` asks for the heading above the coordinates instead (through
+``SystemEncoding.bit_order``). The relation alone is smaller that way when the length tables are
+irregular (24k against 380k nodes per weight on 4096×4096, aperiodic lengths), but the engine's sets
+are not, and whole solves are slower with the heading on top — CPU seconds, top against default:
+mission D 512×512 1.8 s / 0.56 s, 1024×1024 5.1 s / 1.2 s; mission A aperiodic 128×128 3.5 s /
+1.1 s, 256×256 9.2 s / 6.3 s (largest sets 1.6–1.8× larger on top). So the default is the plain interleaving.
 """
 
 from __future__ import annotations
@@ -42,11 +42,7 @@ class GridEncoding(SystemEncoding):
     def __init__(self, spec: GridSpec, heading_on_top: bool = False):
         self.spec = spec
         self.heading_on_top = heading_on_top
-        if heading_on_top:
-            self._cw = max(bits_for(spec.n), bits_for(spec.m))  # coordinate bits, both fields
-            self._fields = (Field("x", self._cw + 1), Field("y", self._cw + 1))
-        else:
-            self._fields = (Field("h", 2), Field("x", bits_for(spec.n)), Field("y", bits_for(spec.m)))
+        self._fields = (Field("h", 2), Field("x", bits_for(spec.n)), Field("y", bits_for(spec.m)))
 
     # -- the interface ----------------------------------------------------------------------
     @property
@@ -56,6 +52,15 @@ class GridEncoding(SystemEncoding):
     @property
     def num_states(self) -> int:
         return self.spec.num_states
+
+    @property
+    def bit_order(self) -> tuple[tuple[str, int], ...] | None:
+        if not self.heading_on_top:
+            return None
+        bx, by = self._fields[1].width, self._fields[2].width
+        coords = [(f, level) for level in reversed(range(max(bx, by)))
+                  for f, width in (("x", bx), ("y", by)) if level < width]
+        return (("h", 1), ("h", 0), *coords)
 
     @property
     def weight_scale(self) -> Fraction:
@@ -118,19 +123,11 @@ class GridEncoding(SystemEncoding):
     # -- the bit layout -----------------------------------------------------------------------
     def coordinates(self, values: Mapping[str, int]) -> tuple[int, int, int]:
         """Return ``(x, y, h)`` from the fields' values."""
-        if not self.heading_on_top:
-            return values["x"], values["y"], values["h"]
-        cw = self._cw
-        vx, vy = values["x"], values["y"]
-        mask = (1 << cw) - 1
-        return vx & mask, vy & mask, (vx >> cw) | ((vy >> cw) << 1)
+        return values["x"], values["y"], values["h"]
 
     def _vecs(self, layout: Layout, copy: str) -> tuple[Vec, Vec, Vec]:
         """Return the x, y and h bit vectors of ``copy`` (``cur`` or ``nxt``)."""
-        if not self.heading_on_top:
-            return tuple(Vec(layout.bdd, layout.field_bits(f, copy)) for f in ("x", "y", "h"))
-        xb, yb = layout.field_bits("x", copy), layout.field_bits("y", copy)  # most significant first
-        return Vec(layout.bdd, xb[1:]), Vec(layout.bdd, yb[1:]), Vec(layout.bdd, (yb[0], xb[0]))
+        return tuple(Vec(layout.bdd, layout.field_bits(f, copy)) for f in ("x", "y", "h"))
 
 
 def _low_bits(v: Vec, low: int, value: int):

@@ -149,7 +149,9 @@ def test_structured_encoding_has_the_explicit_states_edges_weights_and_labels(n,
     spec = grid_spec(n, m, seed=seed, density=density, length_period=length_period)
     ts = explicit_system(spec)
     enc = grid_encoding(spec, heading_on_top=heading_on_top)
-    layout = Layout(dd.cudd.BDD(), enc.fields, 0)
+    layout = Layout(dd.cudd.BDD(), enc.fields, 0, bit_order=enc.bit_order)
+    if heading_on_top:
+        assert layout.order[:4] == ("h1", "h1'", "h1^", "h0")
     valid = enc.valid(layout)
     valid_nxt = layout.bdd.let(layout.cur_to_nxt, valid)
     assert _decode(layout, enc, valid, ("cur",)) == set(range(ts.num_states))
