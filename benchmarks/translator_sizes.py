@@ -2,6 +2,12 @@
 
     .venv/bin/python benchmarks/translator_sizes.py            # prints the markdown tables
     .venv/bin/python benchmarks/translator_sizes.py --write    # also rewrites benchmarks/translator.md
+    .venv/bin/python benchmarks/translator_sizes.py --ltl2ba PATH   # re-measures LTL2BA with that binary
+
+Without ``--ltl2ba`` the LTL2BA columns come from the numbers recorded in ``LTL2BA_MEASURED``
+below; with it, every formula is run through the given binary (``-f``, in its SPIN syntax, with
+a per-formula timeout), the columns show those fresh counts, and the measured table is printed
+on stderr as Python so it can be pasted over ``LTL2BA_MEASURED``.
 
 Formula lists (retyped here in Spot syntax):
 - missions A–G: the paper's section 5.2 (Smith et al., IJRR 2011), formula (1) form, π = u1 | u2;
@@ -12,7 +18,7 @@ Formula lists (retyped here in Spot syntax):
 - sb: Somenzi & Bloem, "Efficient Büchi Automata from LTL Formulae" (CAV'00), the 27 formulas
   of `genltl --sb-patterns`.
 - parametric families (`genltl` names): and-gf, and-f, u-left, u-right, or-gf, ccj-alpha,
-  gh fair response θ_n of Gastin & Oddoux (CAV'01). Their reference column is the minimal
+  gh fair response θ_n of Gastin & Oddoux (CAV'01). Their "proved minimum" column is the minimal
   Büchi automaton size proved by Cichoń, Czubak, Jasiński (DepCoS'09) where that paper gives one.
 """
 
@@ -21,16 +27,21 @@ from __future__ import annotations
 import argparse
 import pathlib
 import platform
+import re
+import subprocess
 import sys
 import time
 
 from symplan.cases import load_missions
+from symplan.ltl import syntax as S
 from symplan.ltl.parse import parse
 from symplan.ltl.translate import translate
 
 # The paper's missions A–G (§5.2, formula (1) form, π = u1 ∨ u2): encodings/missions.toml is
 # their one source.
 MISSIONS = {m.case: m.formula for m in load_missions().cases}
+# LTL2BA 1.1 on the missions, as given in our issue 2; the binary described at LTL2BA_MEASURED
+# reproduces all seven (which is how that build was validated).
 LTL2BA_MISSIONS = {"A": 3, "B": 7, "C": 11, "D": 18, "E": 49, "F": 36, "G": 27}
 SPOT_MISSIONS = {"A": 3, "B": 5, "C": 10, "D": 12, "E": 37, "F": 24, "G": 16}
 
@@ -166,17 +177,98 @@ def _fair_response(n: int) -> str:
     return f"!(({fair}) -> G(q -> F r))"
 
 
-PARAMETRIC = {
-    "and-gf n=1..6 (GF p1 & … & GF pn)": ([" & ".join(f"GF p{i}" for i in range(1, n + 1)) for n in range(1, 7)],
-                                         [n + 1 for n in range(1, 7)]),
-    "and-f n=1..5 (F p1 & … & F pn)": ([" & ".join(f"F p{i}" for i in range(1, n + 1)) for n in range(1, 6)],
-                                      [2 ** n for n in range(1, 6)]),
-    "or-gf n=1..6 (GF p1 \\| … \\| GF pn)": ([" | ".join(f"GF p{i}" for i in range(1, n + 1)) for n in range(1, 7)], None),
-    "u-left n=2..7 ((p1 U p2) U …) U pn": ([_chain("U", n, True) for n in range(2, 8)], None),
-    "u-right n=2..7 p1 U (p2 U (… U pn))": ([_chain("U", n, False) for n in range(2, 8)], None),
-    "ccj-alpha n=1..3": ([_ccj_alpha(n) for n in range(1, 4)], None),
-    "fair response θn n=1..4 (GO01)": ([_fair_response(n) for n in range(1, 5)], None),
+PARAMETRIC = [  # (key, display name, formulas, proved minimum sizes or None)
+    ("and-gf", "and-gf n=1..6 (GF p1 & … & GF pn)",
+     [" & ".join(f"GF p{i}" for i in range(1, n + 1)) for n in range(1, 7)], [n + 1 for n in range(1, 7)]),
+    ("and-f", "and-f n=1..5 (F p1 & … & F pn)",
+     [" & ".join(f"F p{i}" for i in range(1, n + 1)) for n in range(1, 6)], [2 ** n for n in range(1, 6)]),
+    ("or-gf", "or-gf n=1..6 (GF p1 \\| … \\| GF pn)",
+     [" | ".join(f"GF p{i}" for i in range(1, n + 1)) for n in range(1, 7)], None),
+    ("u-left", "u-left n=2..7 ((p1 U p2) U …) U pn", [_chain("U", n, True) for n in range(2, 8)], None),
+    ("u-right", "u-right n=2..7 p1 U (p2 U (… U pn))", [_chain("U", n, False) for n in range(2, 8)], None),
+    ("ccj-alpha", "ccj-alpha n=1..3", [_ccj_alpha(n) for n in range(1, 4)], None),
+    ("fair-response", "fair response θn n=1..4 (GO01)", [_fair_response(n) for n in range(1, 5)], None),
+]
+
+FAMILIES = [
+    ("dac", "Dwyer et al. specification patterns (dac)", DAC, None),
+    ("eh", "Etessami–Holzmann (eh)", EH, None),
+    ("sb", "Somenzi–Bloem (sb)", SB, None),
+] + PARAMETRIC
+
+# LTL2BA 1.1's Büchi state counts, one per formula in the order of the lists above. Measured
+# 2026-12-12 with `--ltl2ba PATH` on a binary built outside this repository, for measurement
+# only, from the public LTL2BA 1.1 C sources as stored in GitHub utwente-fmt/ltl2ba
+# (alternating.c, buchi.c, generalized.c, util.c at commit 92bed4de; main.c, ltl2ba.h at
+# 57b713c3; lex.c, parse.c at 2e9e1a61; cache.c, rewrt.c at 42f23344; mem.c, set.c, trans.c at
+# d71bf20d; its CMake project says version 1.1, the binary has no -v option), compiled with
+# gcc 12.2 `-O2 -DNXT -fcommon` (NXT enables X as in LTL2BA's own build; -fcommon restores the
+# pre-GCC-10 linking of its shared tentative definitions), algorithm untouched. A count is the
+# number of labels in the never claim (`T0_init:`, `T1_S3:`, `accept_S2:`, `accept_all:`), one
+# per Büchi state including the initial one; this rule reproduces the issue's mission numbers
+# A–G (3, 7, 11, 18, 49, 36, 27) and Cichoń et al.'s 25 states for ccj-alpha n=3.
+LTL2BA_MEASURED = {
+    "dac": [1, 4, 2, 4, 2, 2, 2, 5, 2, 2, 5, 8, 8, 16, 10, 1, 4, 2, 4, 2, 2, 4, 5, 4, 2, 2, 6, 3, 8, 3,
+            5, 5, 5, 10, 10, 5, 6, 7, 8, 12, 11, 20, 12, 35, 31, 5, 10, 4, 16, 24, 5, 10, 4, 16, 24],
+    "eh": [2, 3, 7, 2, 4, 3, 5, 2, 8, 6, 8, 4],
+    "sb": [2, 3, 3, 5, 6, 4, 7, 3, 11, 2, 1, 4, 6, 2, 2, 3, 3, 3, 4, 21, 11, 12, 12, 10, 3, 1, 2],
+    "and-gf": [2, 3, 4, 5, 6, 7],
+    "and-f": [2, 4, 8, 16, 32],
+    "or-gf": [2, 2, 2, 2, 2, 2],
+    "u-left": [2, 6, 15, 37, 89, 209],
+    "u-right": [2, 3, 4, 5, 6, 7],
+    "ccj-alpha": [4, 12, 25],
+    "fair-response": [3, 4, 5, 6],
 }
+LTL2BA_TIMEOUT_S = 120  # per formula, when --ltl2ba runs a binary
+
+
+def ltl2ba_syntax(f: S.Formula) -> str:
+    """Write ``f`` in LTL2BA's input syntax (SPIN's: && || ! -> <-> U V [] <> X), fully parenthesized.
+
+    LTL2BA has no W or M: ``a W b`` is written ``b V (b || a)`` and ``a M b`` as ``b U (b && a)``.
+    For W that is the form on which LTL2BA does better (the other one, ``(a U b) || [] a``, gives
+    it 449 states instead of 425 on dac), so the comparison is the harder one for us.
+    """
+    if isinstance(f, S.Const):
+        return "true" if f.value else "false"
+    if isinstance(f, S.Prop):
+        if not re.fullmatch(r"[a-z][a-zA-Z0-9_]*", f.name):
+            raise ValueError(f"proposition {f.name!r} cannot be written in LTL2BA's syntax")
+        return f.name
+    if isinstance(f, S.Not):
+        return f"!({ltl2ba_syntax(f.arg)})"
+    if isinstance(f, (S.And, S.Or)):
+        op = " && " if isinstance(f, S.And) else " || "
+        return "(" + op.join(ltl2ba_syntax(a) for a in f.args) + ")"
+    unary = {S.Next: "X", S.Finally: "<>", S.Globally: "[]"}
+    if type(f) in unary:
+        return f"{unary[type(f)]}({ltl2ba_syntax(f.arg)})"
+    a, b = ltl2ba_syntax(f.left), ltl2ba_syntax(f.right)
+    binary = {S.Implies: "->", S.Equiv: "<->", S.Until: "U", S.Release: "V"}
+    if type(f) in binary:
+        return f"({a} {binary[type(f)]} {b})"
+    if isinstance(f, S.Xor):
+        return f"!({a} <-> {b})"
+    if isinstance(f, S.WeakUntil):
+        return f"({b} V ({b} || {a}))"
+    if isinstance(f, S.StrongRelease):
+        return f"({b} U ({b} && {a}))"
+    raise TypeError(f"unknown formula node {type(f).__name__}")
+
+
+def ltl2ba_states(binary: str, formula: str) -> int | None:
+    """Return the number of states in the never claim ``binary -f`` prints (None on failure or timeout)."""
+    text = ltl2ba_syntax(parse(formula))
+    if len(text) >= 4096:  # LTL2BA copies the formula into a 4096-byte buffer unchecked
+        return None
+    try:
+        run = subprocess.run([binary, "-f", text], capture_output=True, text=True, timeout=LTL2BA_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        return None
+    if run.returncode != 0 or "never {" not in run.stdout:
+        return None
+    return len(re.findall(r"^\S+:$", run.stdout, re.MULTILINE))
 
 
 def plain_go01(formula: str) -> int:
@@ -209,24 +301,53 @@ def measure(formula: str) -> tuple[int, int, float]:
     return b.num_states, b.num_transitions, best
 
 
-def family_rows(name: str, formulas: list[str], reference) -> tuple[str, list[str]]:
-    states = transitions = plain = 0
+def family_rows(name: str, formulas: list[str], reference, ltl2ba) -> tuple[str, list[tuple[str, int, int]]]:
+    """Return the family's table row and the formulas where ours is larger than LTL2BA (formula, ours, LTL2BA)."""
+    ours = []
+    transitions = plain = 0
     seconds = worst = 0.0
     for formula in formulas:
         s, t, sec = measure(formula)
+        ours.append(s)
         plain += plain_go01(formula)
-        states += s
         transitions += t
         seconds += sec
         worst = max(worst, sec)
     ref = "unknown" if reference is None else str(sum(reference))
-    return f"| {name} | {len(formulas)} | {states} | {transitions} | {plain} | {ref} | {seconds:.2f} | {worst:.3f} |", []
+    larger = []
+    if ltl2ba is None:
+        theirs_total = verdict = count = "unknown"
+    else:
+        # A formula LTL2BA failed on (timeout, error) is left out of both totals.
+        known = [i for i, c in enumerate(ltl2ba) if c is not None]
+        missing = len(formulas) - len(known)
+        theirs = sum(ltl2ba[i] for i in known)
+        theirs_total = str(theirs) + (f" ({missing} failed)" if missing else "")
+        verdict = "yes" if sum(ours[i] for i in known) <= theirs else "**no**"
+        larger = [(formulas[i], ours[i], ltl2ba[i]) for i in known if ours[i] > ltl2ba[i]]
+        count = str(len(larger))
+    return (
+        f"| {name} | {len(formulas)} | {sum(ours)} | {transitions} | {plain} | {theirs_total} | {verdict} | {count}"
+        f" | {ref} | {seconds:.2f} | {worst:.3f} |",
+        larger,
+    )
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--write", action="store_true", help="rewrite benchmarks/translator.md")
+    ap.add_argument("--ltl2ba", metavar="PATH", help="an LTL2BA binary to re-measure its sizes with")
     args = ap.parse_args(argv)
+    if args.ltl2ba:
+        ltl2ba = {key: [ltl2ba_states(args.ltl2ba, f) for f in formulas] for key, _, formulas, _ in FAMILIES}
+        missions = {case: ltl2ba_states(args.ltl2ba, f) for case, f in MISSIONS.items()}
+        if missions != LTL2BA_MISSIONS:
+            print(f"warning: {args.ltl2ba} gives {missions} on the missions, not LTL2BA 1.1's "
+                  f"{LTL2BA_MISSIONS}", file=sys.stderr)
+        print("LTL2BA_MEASURED = " + repr(ltl2ba), file=sys.stderr)
+    else:
+        ltl2ba = LTL2BA_MEASURED
+        missions = LTL2BA_MISSIONS
     out = []
     out.append("## Missions A–G (paper, section 5.2)\n")
     out.append("| case | states | transitions | plain GO01 (ours, no reductions) | LTL2BA 1.1 | Spot 2.12 `ltl2tgba -B` | seconds |")
@@ -234,22 +355,31 @@ def main(argv=None) -> int:
     for case, formula in MISSIONS.items():
         s, t, sec = measure(formula)
         out.append(
-            f"| {case} | {s} | {t} | {plain_go01(formula)} | {LTL2BA_MISSIONS[case]} | {SPOT_MISSIONS[case]} | {sec:.3f} |"
+            f"| {case} | {s} | {t} | {plain_go01(formula)} | {missions[case]} | {SPOT_MISSIONS[case]} | {sec:.3f} |"
         )
     out.append("")
     out.append("## Standard families\n")
     out.append(
         "| family | formulas | states (total) | transitions (total) | plain GO01 states (total)"
-        " | reference states (total) | seconds (total) | seconds (worst) |"
+        " | LTL2BA 1.1 states (total) | ours ≤ LTL2BA (total) | formulas where ours > LTL2BA"
+        " | proved minimum states (total) | seconds (total) | seconds (worst) |"
     )
-    out.append("|---|---|---|---|---|---|---|---|")
-    for name, formulas, ref in [
-        ("Dwyer et al. specification patterns (dac)", DAC, None),
-        ("Etessami–Holzmann (eh)", EH, None),
-        ("Somenzi–Bloem (sb)", SB, None),
-    ] + [(k, v[0], v[1]) for k, v in PARAMETRIC.items()]:
-        row, _ = family_rows(name, formulas, ref)
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    larger = []
+    for key, name, formulas, ref in FAMILIES:
+        row, worse = family_rows(name, formulas, ref, ltl2ba.get(key))
         out.append(row)
+        larger.extend((name, *w) for w in worse)
+    out.append("")
+    out.append("### Formulas where ours is larger than LTL2BA\n")
+    if larger:
+        out.append("| family | formula | ours | LTL2BA 1.1 |")
+        out.append("|---|---|---|---|")
+        for fam, f, o, t in larger:
+            cell = f.replace("|", "\\|")  # a bare | would end the table cell, even inside backticks
+            out.append(f"| {fam} | `{cell}` | {o} | {t} |")
+    else:
+        out.append("None.")
     text = "\n".join(out)
     print(text)
     if args.write:
@@ -275,11 +405,14 @@ of what the reductions buy.
 Known third-party numbers: for ccj-alpha n=3, F(p1&F(p2&Fp3)) & F(q1&F(q2&Fq3)), Cichoń et
 al. report LTL2BA 25 states, Spot (of 2009) 31, minimum 16; we build 16 (n=1..3: 4, 9, 16).
 
-"Reference states" for the parametric families is the proved minimum size of a Büchi
-automaton (Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f). LTL2BA's own
-per-formula sizes for the families are not reproduced here: we could not run LTL2BA (no
-external binaries) and did not find them tabulated per family, so the column says "unknown"
-rather than guess.
+"LTL2BA 1.1" numbers are measured (how, and the binary's provenance, is in the comment at
+`LTL2BA_MEASURED` in the script; `--ltl2ba PATH` re-measures with a binary): the number of
+states of the never claim LTL2BA prints for the formula written in its SPIN syntax (a W b as
+`b V (b || a)`). "Ours ≤ LTL2BA" compares the family totals; the last table lists every single
+formula where our automaton is larger.
+
+"Proved minimum" for the parametric families is the proved minimum size of a Büchi automaton
+(Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f).
 """
 
 if __name__ == "__main__":
