@@ -92,7 +92,11 @@ class Run:
     ``steady_from`` is the move where the steady state starts (the plan's prefix length).
     ``violation_step`` is the move at which the monitor found a violation inevitable (None if
     never); ``stuck`` says why the car could not go on (None if it could). The run is
-    ``kept`` when neither happened within the horizon.
+    ``kept`` when neither happened within the horizon. ``promised_gap`` (seconds, None without
+    re-plans) is the worst gap the re-plans promised, each counted from the last upload before
+    its failure (the elapsed time included) at the car's speed without overheads: the gaps the
+    car lives after a failure are those, unless another failure comes first. ``planned_gap``
+    stays the original plan's steady bound.
     """
 
     events: tuple[Event, ...]
@@ -103,6 +107,7 @@ class Run:
     replans: int
     failures: int
     recovery: str
+    promised_gap: Fraction | None = None
 
     @property
     def kept(self) -> bool:
@@ -146,6 +151,7 @@ class Run:
             "stuck": self.stuck,
             "failures": self.failures,
             "replans": self.replans,
+            "promised_gap_seconds": self.promised_gap,
             "recovery": self.recovery,
             "events": [e.to_json() for e in self.events],
         }
@@ -215,6 +221,7 @@ class Car:
         t = Fraction(0)
         events = [Event(t, state, None, labels[state], upload(state), 0,
                         violation=tracking is not None and not tracking.alive)]
+        last_upload: Fraction | None = t if upload(state) else None
         moves_total = len(plan.prefix) + cycles * len(plan.suffix)
         moves = attempts = failed_count = 0
         violation = 0 if tracking is not None and not tracking.alive else None
@@ -240,16 +247,24 @@ class Car:
             t += self.duration(actual)
             state = actual.dst
             moves += 1
+            uploaded = upload(state)
+            if uploaded:
+                last_upload = t
+            # The time since the last upload, as the distance the plans count it in (a re-plan
+            # continues that gap; delays and overheads are in it as the car lived them).
+            elapsed = None if last_upload is None else self.timing.distance(t - last_upload)
             replanned = False
             if tracking is not None:
                 tracking = monitor.advance(tracking, state)
-                replanned = nav.moved(intended, actual, tracking)
+                replanned = nav.moved(intended, actual, tracking, elapsed)
                 if not tracking.alive:
                     violation = moves
             else:
-                replanned = nav.moved(intended, actual, None)
-            events.append(Event(t, state, actual.kind, labels[state], upload(state), moves,
+                replanned = nav.moved(intended, actual, None, elapsed)
+            events.append(Event(t, state, actual.kind, labels[state], uploaded, moves,
                                 failed=failed, intended=intended.dst if failed else None,
                                 replanned=replanned, violation=violation is not None))
+        promise = nav.promise
+        promised = None if promise is None else promise * self.timing.metres_per_unit / self.timing.speed
         return Run(tuple(events), self.planned_gap(plan, pi), len(plan.prefix), violation, stuck,
-                   nav.replans, failed_count, recovery.name)
+                   nav.replans, failed_count, recovery.name, promised)

@@ -17,7 +17,7 @@ from ..result import Plan
 from .car import Car, Run
 from .failures import REMARK_5_1, FailureModel
 from .mission import SimMission, check_system, prepare
-from .recovery import recovery_policy
+from .recovery import REPLAN_COST, recovery_policy
 from .trials import run_trials, trial_rng
 
 __all__ = ["SimulateRequest", "simulate_command", "number"]
@@ -44,6 +44,7 @@ class SimulateRequest:
     cycles: int
     figure: str | None
     snapshots: int | None
+    replan_cost: str = REPLAN_COST
 
 
 def number(text: str, what: str) -> Fraction:
@@ -150,7 +151,7 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
     else:
         plan = sim.plan(engine=req.engine, cost=req.cost)
     policy = recovery_policy(req.recover, system=sim.system, automaton=sim.automaton, pi=sim.pi,
-                             engine=req.engine, cost=req.cost)
+                             engine=req.engine, cost=req.replan_cost)
     unit = sim.net.unit
     speed = car.timing.speed
     head = {
@@ -165,6 +166,7 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
         "speed_m_per_s": speed,
         "overheads_seconds": dict(car.timing.overheads),
         "failure_probabilities": dict(failures.probabilities) if failures else {},
+        "replan_cost": req.replan_cost if req.recover == "replan" else None,
         "prefix": list(plan.prefix),
         "suffix": list(plan.suffix),
     }
@@ -181,7 +183,9 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
             f"kept {report.kept}, violations {report.violations}, stuck {report.stuck}; "
             f"failures {report.failures}, replans {report.replans}",
             f"max time between uploads: planned {_show(report.planned_gap)} s; observed over kept trials: "
-            f"worst {_show(report.worst_max_gap)} s, median {_show(report.median_max_gap)} s",
+            f"worst {_show(report.worst_max_gap)} s, median {_show(report.median_max_gap)} s"
+            + (f"; worst promised by a re-plan (elapsed time included, cost {req.replan_cost}) "
+               f"{_show(report.worst_promised_gap)} s" if report.worst_promised_gap is not None else ""),
         ]
         shown = next((r.trial for r in report.rows if not r.kept), 0)
         if req.figure:
@@ -210,7 +214,9 @@ def _run_lines(run: Run, cycles: int) -> list[str]:
         lines.append(f"monitor: violation inevitable at step {run.violation_step} (state {ev.state}, t {float(ev.t):.1f} s)")
     else:
         lines.append(f"stuck: {run.stuck}")
-    lines.append(f"failures {run.failures}, replans {run.replans} (recovery {run.recovery})")
+    lines.append(f"failures {run.failures}, replans {run.replans} (recovery {run.recovery})"
+                 + (f"; worst gap promised by a re-plan {_show(run.promised_gap)} s"
+                    if run.promised_gap is not None else ""))
     lines.append(f"{'t (s)':>9}  {'step':>4}  {'state':<8} {'primitive':<12} props")
     for ev in run.events[:40]:
         note = ""

@@ -101,6 +101,10 @@ class Timing:
         """Return the seconds ``prim`` takes: distance ÷ speed + its kind's overhead."""
         return prim.distance * self.metres_per_unit / self.speed + self.overhead(prim.kind)
 
+    def distance(self, seconds: Fraction) -> Fraction:
+        """Return ``seconds`` of driving as a distance in the network's unit (the plans' cost unit)."""
+        return seconds * self.speed / self.metres_per_unit
+
 
 class PrimitiveTable:
     """The primitives of a road network, looked up by edge or by (state, kind)."""

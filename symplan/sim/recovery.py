@@ -14,42 +14,75 @@ delay failure (a lot exit that did not happen) is retried: the same command agai
 
 ``replan`` — the car knows where it is (the paper's car senses intersections, roads and lots)
 and, after every failure that put it in an unplanned state, re-plans from the current product
-state: the system state it is in and the automaton states the monitor tracks, with the same
-engine and cost mode (``symplan.plan`` on a copy of the system and of the automaton whose
-initial states are those; the new plan is verified like any other). It then follows the new
+state: the system state q it is in and the automaton states M the monitor tracks, with the same
+engine (``symplan.plan``; the new plan is verified like any other). It then follows the new
 plan's states. When the monitor finds the mission already lost there is nothing to re-plan.
-Plans are cached by product state, so repeated failures at the same place re-plan once.
+
+**The time already spent counts.** A re-plan is a new run, and a new run's C′ (eq. 5) does not
+count the time before its first π — but the car has been driving since its last upload for e
+(the car's clock, as a distance at its speed). An elapsed-blind re-plan may head for a π-state
+that is far away because the gaps after it are short, and the car then experiences e plus that
+lead as one gap. So the re-planner plans, with the unchanged engines, on
+
+- T′ = T plus a fresh initial state x0 labelled like a π-state, whose one edge x0 → q weighs e
+  (T′ stays non-blocking; nothing enters x0, so it is never on a cycle and C is untouched);
+- B′ = B plus a fresh initial state i0 with an edge i0 --true--> m for every m ∈ M (source-label
+  convention: leaving x0 reads L(x0), which ``true`` ignores, so B′ accepts L(x0)·w from i0 iff
+  B accepts w from some m ∈ M),
+
+and drops x0 from the plan it gets back. On T′ the first gap of the plan is e + the time from
+q to its first π: the gap the car will actually experience. The re-plan cost mode (``--replan-cost``,
+default ``lex``) decides how it counts: ``lex`` keeps the steady-state bound C optimal (the
+paper's objective, the mission's promise) and among those runs minimizes the worst gap of the
+whole run, this first one included; ``run`` minimizes the worst gap alone (it may settle on a
+worse cycle when e dominates anyway); ``suffix`` only asks for an optimal C — elapsed-blind in
+effect, the behaviour before. Before the first upload there is no gap to continue (e is
+``None``) and the re-plan starts at q as it stands. Plans are cached by (q, M, e): a failure at
+the same place at the same time since the upload re-plans once.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from fractions import Fraction
 from typing import Protocol
 
 from ..automata.buchi import Buchi
 from ..errors import Infeasible, ModelError
-from ..ltl.syntax import Formula
-from ..result import Plan
+from ..ltl.syntax import TRUE, Formula, evaluate
+from ..result import COST_MODES, Plan
 from ..systems.ts import WeightedTS
 from .monitor import Tracking
 from .primitives import Primitive, PrimitiveTable
 
-__all__ = ["RECOVERIES", "Navigator", "Recovery", "Blind", "Replanner", "Replan", "recovery_policy"]
+__all__ = ["RECOVERIES", "REPLAN_COST", "Navigator", "Recovery", "Blind", "Replanner", "Replan",
+           "recovery_policy", "elapsed_lead"]
 
 #: The recovery policies by name (``symplan simulate --recover``).
 RECOVERIES = ("none", "replan")
+
+#: The default cost mode of re-plans (``symplan simulate --replan-cost``): see the module docs.
+REPLAN_COST = "lex"
 
 
 class Navigator(Protocol):
     """One run's guide: the next primitive from a state, and what to do after each move."""
 
     replans: int
+    #: The worst gap the re-plans promised (network unit), counting the time already elapsed at
+    #: each failure: what the car experiences from there if nothing else fails. None: no re-plan.
+    promise: Fraction | None
 
     def next(self, state: str) -> Primitive | str:
         """Return the primitive to attempt from ``state``, or why the car is stuck (a message)."""
 
-    def moved(self, intended: Primitive, actual: Primitive, tracking: Tracking | None) -> bool:
-        """Record the move made (``actual`` differs from ``intended`` after a failure); True if re-planned."""
+    def moved(self, intended: Primitive, actual: Primitive, tracking: Tracking | None,
+              elapsed: Fraction | None = None) -> bool:
+        """Record the move made (``actual`` differs from ``intended`` after a failure); True if re-planned.
+
+        ``elapsed`` is the time since the last upload as a distance in the network's unit (the
+        car's clock times its speed; 0 when ``actual`` ends at an upload, None before the first).
+        """
 
     def delayed(self, intended: Primitive) -> None:
         """Record that ``intended`` failed without moving the car (it will be tried again)."""
@@ -78,6 +111,7 @@ class _BlindNavigator:
         self.loop = loop
         self.k = 0
         self.replans = 0
+        self.promise: Fraction | None = None
 
     def _command(self) -> str:
         k = self.k
@@ -93,7 +127,8 @@ class _BlindNavigator:
             return f"command {kind} cannot be carried out at {state!r} (there the car can: {can})"
         return prim
 
-    def moved(self, intended: Primitive, actual: Primitive, tracking: Tracking | None) -> bool:
+    def moved(self, intended: Primitive, actual: Primitive, tracking: Tracking | None,
+              elapsed: Fraction | None = None) -> bool:
         self.k += 1
         return False
 
@@ -113,38 +148,111 @@ class Blind:
 
 
 # ---- replan: re-plan from the current product state -----------------------------------------
+def _fresh(name: str, taken: tuple[str, ...]) -> str:
+    """Return ``name``, primed until no state in ``taken`` is called that."""
+    used = set(taken)
+    while name in used:
+        name += "'"
+    return name
+
+
+def elapsed_lead(system: WeightedTS, automaton: Buchi, state: int, pending: frozenset[int],
+                 elapsed: Fraction, label: frozenset[str]) -> tuple[WeightedTS, Buchi]:
+    """Return (T′, B′): a fresh initial x0 (label ``label``, one edge x0 → ``state`` of weight ``elapsed``)
+    and a fresh initial i0 (edges i0 --true--> m for m in ``pending``), so a run of the product
+    from x0 is a run from (``state``, ``pending``) whose first gap includes ``elapsed``.
+
+    x0 is the last index of T′ and i0 the last of B′; nothing else changes.
+    """
+    if elapsed <= 0:
+        raise ModelError(f"the elapsed lead must be positive, not {elapsed}")
+    x0 = system.num_states
+    ts = WeightedTS(
+        names=system.names + (_fresh("<last upload>", system.names),),
+        initial=x0,
+        labels=system.labels + (label,),
+        edges=system.edges + ((x0, state, Fraction(elapsed)),),  # x0 is the largest source: still sorted
+        pos=None if system.pos is None else system.pos + (None,),
+    )
+    i0 = automaton.num_states
+    b = Buchi(
+        names=automaton.names + (_fresh("i0", automaton.names),),
+        initial=frozenset({i0}),
+        accepting=automaton.accepting,
+        edges=automaton.edges + tuple((i0, TRUE, m) for m in sorted(pending)),
+        ap=automaton.ap,
+    )
+    return ts, b
+
+
 class Replanner:
-    """Plan from any product state (system state, automaton states) with one engine; cached."""
+    """Plan from any product state (system state, automaton states, time since the upload); cached.
+
+    ``cost`` is the cost mode of the re-plans (default ``REPLAN_COST``). ``calls`` counts the
+    plans actually computed (the rest came from the cache).
+    """
 
     def __init__(self, system: WeightedTS, automaton: Buchi, pi: Formula, *, engine: str = "symbolic",
-                 cost: str = "suffix") -> None:
+                 cost: str = REPLAN_COST) -> None:
+        if cost not in COST_MODES:
+            raise ModelError(f"unknown re-plan cost mode {cost!r}; choose one of {', '.join(COST_MODES)}")
         self.system = system
         self.automaton = automaton
         self.pi = pi
         self.engine = engine
         self.cost = cost
-        self._cache: dict[tuple[str, frozenset[int]], Plan | None] = {}
+        # x0's label: that of a π-state (the `true` guards out of i0 ignore the rest of it).
+        self.upload_label = next((lab for lab in system.labels if evaluate(pi, lab)), None)
+        self._cache: dict[tuple[str, frozenset[int], Fraction | None], Plan | None] = {}
         self.calls = 0
 
-    def plan_from(self, state: str, pending: frozenset[int]) -> Plan | None:
-        """Return an optimal verified plan starting in ``state`` with automaton states ``pending``, or None."""
+    def plan_from(self, state: str, pending: frozenset[int], elapsed: Fraction | None = None) -> Plan | None:
+        """Return an optimal verified plan from ``state`` with automaton states ``pending``, or None.
+
+        ``elapsed`` (the network's unit; None or 0: no gap under way) is the time since the last
+        upload: the plan's first gap is counted from then, so with cost ``run`` or ``lex`` its
+        ``cost_run`` is the worst gap the car will experience from the last upload on. The plan
+        starts at ``state`` (x0 dropped); ``cost`` and ``cost_run`` are those of the run from x0.
+        """
         from ..plan import plan  # the library's front door: every re-plan is verified
 
-        key = (state, frozenset(pending))
+        if elapsed is not None and elapsed < 0:
+            raise ModelError(f"the time since the last upload cannot be negative ({elapsed})")
+        lead = Fraction(elapsed) if elapsed and self.upload_label is not None else None
+        key = (state, frozenset(pending), lead)
         if key in self._cache:
             return self._cache[key]
         self.calls += 1
         try:
-            system = replace(self.system, initial=self.system.index(state))
+            q = self.system.index(state)
         except KeyError:
             raise ModelError(f"state {state!r} is not a state of the system") from None
-        automaton = replace(self.automaton, initial=frozenset(pending))
+        if lead is None:
+            system, automaton = replace(self.system, initial=q), replace(self.automaton, initial=frozenset(pending))
+        else:
+            system, automaton = elapsed_lead(self.system, self.automaton, q, frozenset(pending), lead,
+                                             self.upload_label)
         try:
             found: Plan | None = plan(system, pi=self.pi, automaton=automaton, engine=self.engine, cost=self.cost)
         except Infeasible:
             found = None
+        if found is not None and lead is not None:
+            found = _without_lead(found)
         self._cache[key] = found
         return found
+
+    def situations(self) -> tuple[tuple[str, frozenset[int], Fraction | None], ...]:
+        """Return the (state, automaton states, elapsed lead) of every re-plan computed so far."""
+        return tuple(self._cache)
+
+
+def _without_lead(found: Plan) -> Plan:
+    """Return ``found`` (a plan of T′ from x0) as a plan from its second state: x0 dropped."""
+    if found.prefix:
+        return replace(found, prefix=found.prefix[1:])
+    # x0 has no incoming edge, so it can only be the first prefix state; an engine putting it on
+    # the cycle would have failed verification already.
+    raise ModelError("a re-plan from the elapsed lead has an empty prefix")
 
 
 class _ReplanNavigator:
@@ -153,7 +261,10 @@ class _ReplanNavigator:
         self.replanner = replanner
         self._follow(plan)
         self.replans = 0
+        self.promise: Fraction | None = None
         self.lost: str | None = None
+        #: every re-plan made: (system state, its plan); the plan's cost_run counts the elapsed lead.
+        self.history: list[tuple[str, Plan]] = []
 
     def _follow(self, plan: Plan) -> None:
         self.states, self.loop = _route(plan)
@@ -170,7 +281,8 @@ class _ReplanNavigator:
             return self.lost
         return self.table.between(state, self._target())
 
-    def moved(self, intended: Primitive, actual: Primitive, tracking: Tracking) -> bool:
+    def moved(self, intended: Primitive, actual: Primitive, tracking: Tracking | None,
+              elapsed: Fraction | None = None) -> bool:
         if actual.dst == intended.dst:
             self.k += 1
             if self.k >= len(self.states):
@@ -178,11 +290,14 @@ class _ReplanNavigator:
             return False
         if tracking is None or not tracking.alive:
             return False  # the mission is lost: nothing to re-plan (the monitor reports it)
-        found = self.replanner.plan_from(tracking.state, tracking.pending)
+        found = self.replanner.plan_from(tracking.state, tracking.pending, elapsed)
         self.replans += 1
         if found is None:  # live states always have a plan; an engine saying otherwise is reported
             self.lost = f"no plan from {tracking.state!r} although the monitor finds the mission live"
             return True
+        self.history.append((tracking.state, found))
+        if found.cost_run is not None:
+            self.promise = found.cost_run if self.promise is None else max(self.promise, found.cost_run)
         self._follow(found)
         return True
 
@@ -192,7 +307,7 @@ class _ReplanNavigator:
 
 @dataclass(frozen=True)
 class Replan:
-    """``--recover replan``: after a failure, re-plan from the current product state."""
+    """``--recover replan``: after a failure, re-plan from the current product state and elapsed time."""
 
     replanner: Replanner
     name: str = "replan"
@@ -203,8 +318,11 @@ class Replan:
 
 
 def recovery_policy(name: str, *, system: WeightedTS | None = None, automaton: Buchi | None = None,
-                    pi: Formula | None = None, engine: str = "symbolic", cost: str = "suffix") -> Recovery:
-    """Return the policy called ``name`` (``none`` or ``replan``; ``replan`` needs the mission)."""
+                    pi: Formula | None = None, engine: str = "symbolic", cost: str = REPLAN_COST) -> Recovery:
+    """Return the policy called ``name`` (``none`` or ``replan``; ``replan`` needs the mission).
+
+    ``engine`` and ``cost`` are those of the re-plans (``cost`` default ``lex``: see the module docs).
+    """
     if name == "none":
         return Blind()
     if name == "replan":

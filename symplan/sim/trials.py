@@ -11,7 +11,11 @@ mission. A safety violation (a forbidden road taken by a failed turn) is never k
 the recovery.
 
 The worst and median observed max gaps are over the kept trials (a lost trial's gaps are not
-the mission's); trials with fewer than two steady-state uploads have no max gap.
+the mission's); trials with fewer than two steady-state uploads have no max gap. Beside them:
+``planned_gap``, the original plan's steady bound (what the car would live without failures),
+and ``worst_promised_gap``, the worst gap a re-plan promised, counted from the last upload
+before its failure (what re-planning could still guarantee; a second failure before the next
+upload can exceed it, which the observed gaps then show).
 """
 
 from __future__ import annotations
@@ -42,10 +46,12 @@ class TrialRow:
     max_gap: Fraction | None
     violation_step: int | None
     stuck: str | None
+    promised_gap: Fraction | None = None
 
     @classmethod
     def of(cls, k: int, run: Run) -> "TrialRow":
-        return cls(k, run.kept, run.failures, run.replans, run.max_gap, run.violation_step, run.stuck)
+        return cls(k, run.kept, run.failures, run.replans, run.max_gap, run.violation_step, run.stuck,
+                   run.promised_gap)
 
 
 @dataclass(frozen=True)
@@ -97,6 +103,12 @@ class TrialsReport:
         gaps = self._kept_gaps()
         return statistics.median(gaps) if gaps else None
 
+    @property
+    def worst_promised_gap(self) -> Fraction | None:
+        """The worst gap any re-plan of a kept trial promised (elapsed time included), None without re-plans."""
+        gaps = [r.promised_gap for r in self.rows if r.kept and r.promised_gap is not None]
+        return max(gaps) if gaps else None
+
     def to_json(self) -> dict[str, Any]:
         """Return the report as ``symplan simulate --trials N --json`` writes it (gaps exact, seconds)."""
         def minutes(x: Fraction | None) -> float | None:
@@ -115,12 +127,14 @@ class TrialsReport:
             "planned_gap_seconds": self.planned_gap,
             "worst_max_gap_seconds": self.worst_max_gap,
             "median_max_gap_seconds": self.median_max_gap,
+            "worst_promised_gap_seconds": self.worst_promised_gap,
             "planned_gap_minutes": minutes(self.planned_gap),
             "worst_max_gap_minutes": minutes(self.worst_max_gap),
             "median_max_gap_minutes": minutes(self.median_max_gap),
             "rows": [
                 {"trial": r.trial, "kept": r.kept, "failures": r.failures, "replans": r.replans,
-                 "max_gap_seconds": r.max_gap, "violation_step": r.violation_step, "stuck": r.stuck}
+                 "max_gap_seconds": r.max_gap, "promised_gap_seconds": r.promised_gap,
+                 "violation_step": r.violation_step, "stuck": r.stuck}
                 for r in self.rows
             ],
         }

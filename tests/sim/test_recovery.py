@@ -4,7 +4,17 @@ except where the failure itself breaks a safety clause, which is reported, never
 from __future__ import annotations
 
 import random
+from fractions import Fraction
 
+import pytest
+
+from symplan.automata.buchi import Buchi
+from symplan.cli import main
+from symplan.errors import ModelError
+from symplan.ltl.syntax import TRUE, Prop, evaluate
+from symplan.numbers import loads
+from symplan.sim.recovery import Replanner
+from symplan.systems.ts import WeightedTS
 from symplan.sim import Car, FailureModel, ScriptedFailures, failure_outcome, recovery_policy, run_trials
 
 from sim_fixtures import bed, mission, planned
@@ -101,3 +111,90 @@ def test_replan_with_the_symbolic_engine_keeps_case_d_too():
     report = run_trials(Car(bed()), sim, plan, trials=3, seed=SEED, failures=FailureModel.remark_5_1(),
                         recovery=_replan(sim, engine="symbolic"), cycles=8)
     assert report.replans > 0 and report.kept == 3, f"seed {SEED}: {report.rows}"
+
+
+# ---- re-plans count the time since the last upload --------------------------------------------
+def _fork():
+    """q is where the failure left the car, e = 3 after the last upload; u is pi.
+
+        q --10--> u1 <--4--> u2        (the optimal cycle, C = 4)
+        q --1--> v(u) --5--> u1
+
+    Elapsed-blind (C' ignores the time before the first pi): via u1 directly C' = 4, via v
+    C' = max(5, 4) = 5, so it drives q -> u1 and the car lives one gap of e + 10 = 13.
+    Counting e (x0 --3--> q): via u1 C' = max(3 + 10, 4) = 13, via v max(3 + 1, 5, 4) = 5, so it
+    drives q -> v -> u1: gaps 4 then 5, worst 5. Both keep C = 4.
+    """
+    names = ("q", "v", "u1", "u2")
+    at = {n: i for i, n in enumerate(names)}
+    edges = sorted((at[a], at[b], Fraction(w)) for a, b, w in
+                   [("q", "u1", 10), ("q", "v", 1), ("v", "u1", 5), ("u1", "u2", 4), ("u2", "u1", 4)])
+    up = frozenset({"u"})
+    system = WeightedTS(names, 0, (frozenset(), up, up, up), tuple(edges))
+    only_gf_u = Buchi(("s",), frozenset({0}), frozenset({0}), ((0, TRUE, 0),))
+    return system, only_gf_u, Prop("u")
+
+
+def _experienced_worst_gap(system, pi, plan, elapsed):
+    """The worst gap the car lives on ``plan`` when ``elapsed`` had passed since the last upload at its start."""
+    route = plan.prefix + plan.suffix + plan.suffix + plan.suffix[:1]
+    t, last, worst = Fraction(0), -elapsed, Fraction(0)
+    for i, s in enumerate(route):
+        if i:
+            t += system.weight(system.index(route[i - 1]), system.index(s))
+        if evaluate(pi, system.labels[system.index(s)]):
+            worst, last = max(worst, t - last), t
+    return worst
+
+
+@pytest.mark.parametrize("engine", ["explicit", "symbolic"])
+@pytest.mark.parametrize("cost", ["lex", "run"])
+def test_a_replan_counting_the_elapsed_time_shortens_the_gap_the_car_lives(engine, cost):
+    system, automaton, pi = _fork()
+    replanner = Replanner(system, automaton, pi, engine=engine, cost=cost)
+    e = Fraction(3)
+    blind = replanner.plan_from("q", frozenset({0}))  # as before: no elapsed time known
+    aware = replanner.plan_from("q", frozenset({0}), e)
+    assert blind.run[:2] == ("q", "u1") and _experienced_worst_gap(system, pi, blind, e) == 13
+    assert aware.run[:3] == ("q", "v", "u1") and _experienced_worst_gap(system, pi, aware, e) == 5
+    assert aware.cost == blind.cost == 4  # the steady-state bound is kept
+    assert aware.cost_run == 5  # the plan's own promise is the gap the car lives
+    assert replanner.plan_from("q", frozenset({0}), e) is aware and replanner.calls == 2  # cached by e too
+
+
+def test_after_one_failure_the_car_lives_exactly_the_gaps_the_replan_promised():
+    sim, plan = mission("D"), planned("D")
+    car = Car(bed())
+    route = plan.prefix + plan.suffix + plan.suffix
+    labels = {st.name: st.props for st in bed().states}
+    first_upload = next(i for i, s in enumerate(route) if evaluate(sim.pi, labels[s]))
+    k = next(i for i in range(first_upload, len(route) - 1)
+             if car.table.between(route[i], route[i + 1]).kind == "turn_left")
+    run = car.drive(plan, sim.pi, monitor=sim.monitor, failures=ScriptedFailures(frozenset({k})),
+                    rng=random.Random(0), recovery=_replan(sim), cycles=4)
+    assert run.kept and run.replans == 1 and run.events[k + 1].replanned
+    failed_at = run.events[k + 1].t
+    before = max(e.t for e in run.events if e.upload and e.t < failed_at)
+    uploads = [e.t for e in run.events if e.upload and e.t >= before]
+    lived = max(b - a for a, b in zip(uploads, uploads[1:]))
+    assert lived == run.promised_gap  # exact: e + the re-plan's lead is one of these gaps
+    assert run.promised_gap >= run.planned_gap
+
+
+def test_simulate_takes_the_replan_cost_and_reports_the_promise(capsys):
+    argv = ["simulate", "--case", "D", "--trials", "3", "--seed", "3", "--cycles", "4", "--recover", "replan",
+            "--engine", "explicit", "--json"]
+    assert main(argv + ["--replan-cost", "run"]) == 0
+    doc = loads(capsys.readouterr().out)
+    assert doc["replan_cost"] == "run"
+    assert doc["replans"] > 0, "seed 3: no re-plan, the test shows nothing"
+    promised = [Fraction(str(r["promised_gap_seconds"])) for r in doc["rows"] if r["replans"]]
+    assert promised and all(p >= Fraction(str(doc["planned_gap_seconds"])) for p in promised)
+    assert main(argv + ["--replan-cost", "fastest"]) == 2
+    assert "--replan-cost" in capsys.readouterr().err
+
+
+def test_an_unknown_replan_cost_is_refused():
+    sim = mission("D")
+    with pytest.raises(ModelError, match="re-plan cost mode 'fast'"):
+        recovery_policy("replan", system=sim.system, automaton=sim.automaton, pi=sim.pi, cost="fast")
