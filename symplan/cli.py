@@ -359,7 +359,7 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
                    help="drive this plan (symplan plan --json) instead of planning")
     p.add_argument("--engine", choices=("symbolic", "explicit"), default="symbolic",
                    help="planner for the plan and the re-plans (default symbolic)")
-    p.add_argument("--cost", choices=COST_MODES, default="suffix", help="cost mode of the plan and the re-plans")
+    p.add_argument("--cost", choices=COST_MODES, default="suffix", help="cost mode of the plan (default suffix)")
     p.add_argument("--speed", default=None, metavar="M/S",
                    help="the car's constant speed in m/s (default 0.04225, Table 1's lengths over its times)")
     p.add_argument("--overhead", action="append", default=[], metavar="KIND=SECONDS",
@@ -373,6 +373,10 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
     p.add_argument("--recover", choices=("none", "replan"), default="none",
                    help="after a failure: none = keep executing the plan's commands blindly (the paper's car); "
                         "replan = re-plan from the current product state")
+    p.add_argument("--replan-cost", choices=COST_MODES, default="lex",
+                   help="cost mode of the re-plans, which count the time since the last upload: lex (default) = "
+                        "optimal steady bound, then the smallest worst gap from the last upload on; run = that "
+                        "worst gap alone; suffix = the steady bound only")
     p.add_argument("--trials", type=int, default=None, metavar="N", help="run N seeded trials with failures")
     p.add_argument("--seed", type=int, default=0, help="random seed of the failures (default 0)")
     p.add_argument("--cycles", type=int, default=20, metavar="K",
@@ -404,7 +408,8 @@ def _run_simulate(args, out: Output) -> int:
         plan_file=args.plan_file, engine=args.engine, cost=args.cost,
         speed=None if args.speed is None else number(args.speed, "--speed"),
         overheads=overheads, fail=fail, failures_on=args.failures, recover=args.recover,
-        trials=args.trials, seed=args.seed, cycles=args.cycles, figure=args.figure, snapshots=args.snapshots)
+        trials=args.trials, seed=args.seed, cycles=args.cycles, figure=args.figure, snapshots=args.snapshots,
+        replan_cost=args.replan_cost)
     doc, lines = simulate_command(req, progress)
     if args.json:
         out.json(doc)
