@@ -7,17 +7,13 @@ every plan) on the testbed's compiled system and returns one ``CaseRow`` per cas
 
 from __future__ import annotations
 
-import sys
+import tomllib
 from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Callable
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised only on Python 3.10
-    import tomli as tomllib
 
 from .errors import FormatError, SymplanError
 from .textfile import read_text

@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import math
 import re
-import sys
+import tomllib
 from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
@@ -61,10 +61,6 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any, Iterator
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised only on Python 3.10
-    import tomli as tomllib
 
 from ..errors import FormatError, ModelError
 from ..textfile import read_text
