@@ -108,32 +108,36 @@ class PairTable:
 
     def extend_to(self, bound: int) -> None:
         """Settle every cost layer up to ``bound``."""
-        mgr = self.mgr
-        flagvar = [self.layout.flag]
-        while self.pending:
-            c = min(self.pending)
-            if c > bound:
-                break
-            mgr.counters.fixpoint_iterations += 1
-            self.layer_count += 1
-            new = self.pending.pop(c) & ~self.settled
-            settled_f = self._settled_f | mgr.exist(flagvar, new & self.flag)
-            new &= self.flag | ~settled_f
-            if new == mgr.false:
-                continue
-            self.settled |= new
-            self._settled_f = settled_f
-            self.layers[c] = new
-            arrived = new & self.s
-            if arrived != mgr.false:
-                self.costs.append(c)
-                self.arrivals.append(arrived)
-                prev = self.cumulative[-1] if self.cumulative else mgr.false
-                self.cumulative.append(prev | arrived)
-            inner = new & ~self.s
-            if inner != mgr.false:
-                self._expand(inner, c)
+        while self.pending and min(self.pending) <= bound:
+            self.settle_next()
         self.horizon = max(self.horizon, bound)
+
+    def settle_next(self) -> int:
+        """Settle the cheapest pending cost layer; return its work (nodes of the items it expanded × weights)."""
+        mgr = self.mgr
+        c = min(self.pending)
+        mgr.counters.fixpoint_iterations += 1
+        self.layer_count += 1
+        self.horizon = max(self.horizon, c)
+        new = self.pending.pop(c) & ~self.settled
+        settled_f = self._settled_f | mgr.exist([self.layout.flag], new & self.flag)
+        new &= self.flag | ~settled_f
+        if new == mgr.false:
+            return 0
+        self.settled |= new
+        self._settled_f = settled_f
+        self.layers[c] = new
+        arrived = new & self.s
+        if arrived != mgr.false:
+            self.costs.append(c)
+            self.arrivals.append(arrived)
+            prev = self.cumulative[-1] if self.cumulative else mgr.false
+            self.cumulative.append(prev | arrived)
+        inner = new & ~self.s
+        if inner == mgr.false:
+            return 0
+        self._expand(inner, c)
+        return len(inner) * len(self.product.parts)
 
     def index_at_most(self, tau: int) -> int:
         """Return the index of the largest known arrival cost ≤ ``tau`` (−1 if none)."""
