@@ -124,14 +124,32 @@ class SystemEncoding(ABC):
 
 
 class ExplicitEncoding(SystemEncoding):
-    """Encode a ``WeightedTS`` by binary state index: one field ``q``, sets built from sorted lists."""
+    """Encode a ``WeightedTS`` by binary state code: one field ``q``, sets built from sorted lists.
 
-    def __init__(self, ts: WeightedTS):
+    ``numbering="bfs"`` (default) gives the states their codes in breadth-first order from the
+    initial state over the undirected edges, so that neighbours get near codes, sharing their
+    high bits: a road map listed in any order then has a relation BDD about half as large and
+    images ~5× cheaper (3000-state geometric graph, benchmarks/symbolic.md); a graph without
+    locality (uniform random) is neither helped nor hurt. ``"given"`` keeps the system's indices.
+    """
+
+    NUMBERINGS = ("bfs", "given")
+
+    def __init__(self, ts: WeightedTS, numbering: str = "bfs"):
+        if numbering not in self.NUMBERINGS:
+            raise ValueError(f"unknown numbering {numbering!r}; choose one of {', '.join(self.NUMBERINGS)}")
         self.ts = ts
+        self.numbering = numbering
+        #: ``state[c]`` is the system state of code ``c``; ``code[i]`` the code of state ``i``.
+        self.state = _bfs_order(ts) if numbering == "bfs" else list(range(ts.num_states))
+        self.code = [0] * ts.num_states
+        for c, i in enumerate(self.state):
+            self.code[i] = c
         ints, self._scale = ts.integer_weights
+        code = self.code
         self._by_weight: dict[int, list[tuple[int, int]]] = {}
         for (src, dst, _), w in zip(ts.edges, ints):
-            self._by_weight.setdefault(w, []).append((src, dst))
+            self._by_weight.setdefault(w, []).append((code[src], code[dst]))
 
     @property
     def fields(self) -> tuple[Field, ...]:
@@ -153,19 +171,44 @@ class ExplicitEncoding(SystemEncoding):
         return layout.cur("q").lt_const(self.ts.num_states)
 
     def initial(self, layout: Layout):
-        return layout.cur("q").eq_const(self.ts.initial)
+        return layout.cur("q").eq_const(self.code[self.ts.initial])
 
     def label(self, layout: Layout, prop: str):
-        return layout.set_from_indices("q", (i for i, l in enumerate(self.ts.labels) if prop in l))
+        return layout.set_from_indices("q", (self.code[i] for i, l in enumerate(self.ts.labels) if prop in l))
 
     def relation(self, layout: Layout) -> dict[int, Any]:
         return {w: layout.relation_from_pairs("q", pairs) for w, pairs in sorted(self._by_weight.items())}
 
     def state_index(self, values: Mapping[str, int]) -> int:
-        return values["q"]
+        return self.state[values["q"]]
 
     def state_name(self, index: int) -> str:
         return self.ts.names[index]
+
+
+def _bfs_order(ts: WeightedTS) -> list[int]:
+    """Return the states in breadth-first order over undirected edges: from the initial state, then from each state not yet seen."""
+    n = ts.num_states
+    neighbours: list[list[int]] = [[] for _ in range(n)]
+    for a, b, _ in ts.edges:
+        if a != b:
+            neighbours[a].append(b)
+            neighbours[b].append(a)
+    seen = [False] * n
+    order: list[int] = []
+    for root in [ts.initial] + list(range(n)):
+        if seen[root]:
+            continue
+        seen[root] = True
+        order.append(root)
+        k = len(order) - 1
+        while k < len(order):
+            for v in neighbours[order[k]]:
+                if not seen[v]:
+                    seen[v] = True
+                    order.append(v)
+            k += 1
+    return order
 
 
 def formula_bdd(bdd: Any, f: Formula, label: Callable[[str], Any]):

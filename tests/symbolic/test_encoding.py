@@ -70,7 +70,30 @@ def _edges(enc: SystemEncoding, n: int) -> set[tuple[int, int, int]]:
 def test_arithmetic_ring_has_exactly_the_explicit_edges(n):
     want = {(a, b, int(w)) for a, b, w in ring_ts(n).edges}
     assert _edges(Ring(n), 1 << bits_for(n)) == want
-    assert _edges(ExplicitEncoding(ring_ts(n)), 1 << bits_for(n)) == want
+    for numbering in ExplicitEncoding.NUMBERINGS:
+        enc = ExplicitEncoding(ring_ts(n), numbering)
+        assert sorted(enc.state) == list(range(n)) and all(enc.state[enc.code[i]] == i for i in range(n))
+        assert {(enc.state[a], enc.state[b], w) for a, b, w in _edges(enc, 1 << bits_for(n))} == want
+    assert ExplicitEncoding(ring_ts(n), "given").state == list(range(n))
+
+
+def test_bfs_numbering_gives_neighbours_near_codes_and_plans_alike():
+    # a path listed in shuffled order: breadth-first codes run along the path from its initial end
+    order = [3, 0, 5, 1, 4, 2]  # order[k] is the index of the k-th state along the path
+    n = len(order)
+    edges = sorted((order[k], order[k + 1], Fraction(1)) for k in range(n - 1)) + [(order[-1], order[-1], Fraction(1))]
+    labels = tuple(frozenset({"p"}) if i == order[-1] else frozenset() for i in range(n))
+    ts = WeightedTS(tuple(f"s{i}" for i in range(n)), order[0], labels, tuple(sorted(edges)))
+    enc = ExplicitEncoding(ts)
+    assert enc.state == order
+    plans = [solve(ExplicitEncoding(ts, numbering), Buchi(("s",), {0}, {0}, [(0, TRUE, 0)]), Prop("p"), "lex")
+             for numbering in ExplicitEncoding.NUMBERINGS]
+    assert [(l.prefix, l.suffix, l.cost, l.cost_run) for l in plans] == [(tuple(order[:-1]), (order[-1],), 1, 1)] * 2
+
+
+def test_an_unknown_numbering_is_rejected():
+    with pytest.raises(ValueError, match="bfs"):
+        ExplicitEncoding(ring_ts(4), "random")
 
 
 @pytest.mark.parametrize("n", [4, 6, 9, 16])
