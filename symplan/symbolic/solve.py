@@ -34,7 +34,7 @@ from .manager import Manager, resource_guard
 from .product import Product
 from .segments import BoundedSegments, PairTable, SegmentGraph
 from .threshold import least_integer_threshold, least_threshold
-from .witness import State, cheapest_path, expand_segment, fair_cycle, lasso_costs, pick_state, segment_path
+from .witness import CheapestPaths, State, cheapest_path, expand_segment, fair_cycle, lasso_costs, pick_state, segment_path
 
 __all__ = ["solve", "METHODS"]
 
@@ -176,9 +176,10 @@ class _Solver:
     def _suffix_witness(self, table: PairTable, g: SegmentGraph, w: Any) -> tuple[list[State], list[State]]:
         p, mgr = self.p, self.mgr
         # The cycle is sought near the first fixpoint state the run can reach, then the prefix to it.
-        near = cheapest_path(p, p.initial, w, mgr.true)[-1]
+        paths = CheapestPaths(p, p.initial, mgr.true)
+        near = paths.to(w)[-1]
         cycle = self._concrete_cycle(table, g, fair_cycle(g, w, p, near))
-        path = cheapest_path(p, p.initial, _union(mgr, [p.layout.cube(x) for x in cycle]), mgr.true)
+        path = paths.to(_union(mgr, [p.layout.cube(x) for x in cycle]))
         k = cycle.index(path[-1])
         return path[:-1], cycle[k:] + cycle[:k]
 
