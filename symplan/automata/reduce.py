@@ -8,9 +8,11 @@ state-based one:
 - ``trim``: drop states that are unreachable or cannot reach an accepting cycle;
 - ``merge_parallel``: one label per (source, marks, target);
 - ``clear_transient_marks``: no marks on edges between components (they cannot repeat);
+- ``set_transient_acceptance``: the same freedom for states on no cycle, either way;
 - ``simulation_reduce``: quotient by direct-simulation equivalence, prune edges into states
   simulated by a sibling ("little brothers"), drop initial states simulated by another, then
-  quotient by reverse-simulation equivalence; repeated while it helps. (Delayed simulation
+  quotient by reverse-simulation equivalence; repeated while it helps, and on state-based
+  automata with the transient states non-accepting and then accepting. (Delayed simulation
   was tried and merged nothing more on our benchmarks, so it is not here.)
 
 ``reduce(buchi)`` applies them to a ``Buchi``; ``to_buchi`` writes guards back as small
@@ -35,7 +37,7 @@ from .simulation import simulation_classes
 
 __all__ = [
     "Graph", "new_manager", "from_buchi", "to_buchi", "trim", "merge_parallel", "sccs", "scc_info",
-    "simulation_reduce", "reduce", "clear_transient_marks",
+    "simulation_reduce", "reduce", "clear_transient_marks", "set_transient_acceptance",
 ]
 
 Bdd = Any
@@ -367,15 +369,46 @@ def reverse_reduce(g: Graph) -> Graph:
     return quotient(g, [renumber[c] for c in cls])
 
 
+def set_transient_acceptance(g: Graph, accepting: bool) -> Graph:
+    """Make every state (state-based) or edge (generalized) on no cycle accepting, or not.
+
+    A run passes such a state or edge at most once, so its acceptance never decides a run:
+    both settings have the language of ``g``. Neither is better for simulation. Accepting
+    transients simulate more states (``G !a | (!a U …)``: the transient initial state then
+    subsumes the other initial one); non-accepting transients are simulated by more, so a copy
+    that only the level counter made accepting merges with its twin (``G(a -> G(b -> F c))``).
+    ``simulation_reduce`` therefore tries both on state-based automata.
+    """
+    comp, _ = scc_info(g)
+    cyclic = {comp[s] for s, _, _, d in g.edges if comp[s] == comp[d]}
+    if g.accepting is not None:
+        transient = {s for s in range(g.num_states) if comp[s] not in cyclic}
+        acc = (g.accepting - transient) | (transient if accepting else frozenset())
+        return g if acc == g.accepting else replace(g, accepting=frozenset(acc))
+    full = (1 << g.num_marks) - 1 if accepting else 0
+    edges = tuple((s, lb, m if comp[s] == comp[d] else full, d) for s, lb, m, d in g.edges)
+    return merge_parallel(replace(g, edges=edges))
+
+
 def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True) -> Graph:
     """Alternate direct (and, if ``reverse``, reverse) simulation reductions and trimming until
-    nothing changes."""
+    nothing changes; on a state-based ``g`` each round runs with the transient states first
+    non-accepting, then accepting (the result keeps them non-accepting).
+
+    A generalized ``g`` only gets the non-accepting view: with marks on transient edges, edges
+    into a state would be pruned in favour of a state that reaches it by a transient edge,
+    and those shortcuts are what the degeneralization needs to stay small
+    (``!((G(p1 | GF p0) & G(p2 | GF !p0)) | G p1 | G p2)``: 8 states instead of 6).
+    """
     g = trim(merge_parallel(g))
     for _ in range(rounds):
         before = (g.num_states, len(g.edges))
-        g = trim(direct_reduce(g))
-        if reverse:
-            g = trim(reverse_reduce(g))
+        for view in (False, True) if g.accepting is not None else (False,):
+            g = set_transient_acceptance(g, view)
+            g = trim(direct_reduce(g))
+            if reverse:
+                g = trim(reverse_reduce(g))
+        g = set_transient_acceptance(g, False)
         if (g.num_states, len(g.edges)) == before:
             break
     return g
@@ -391,6 +424,4 @@ def clear_transient_marks(g: Graph) -> Graph:
     """Remove the marks of edges between components: no run takes them infinitely often."""
     if g.accepting is not None:
         return g
-    comp, _ = scc_info(g)
-    edges = tuple((s, lb, m if comp[s] == comp[d] else 0, d) for s, lb, m, d in g.edges)
-    return merge_parallel(replace(g, edges=edges))
+    return set_transient_acceptance(g, False)

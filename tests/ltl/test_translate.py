@@ -109,6 +109,17 @@ def test_missions_are_no_larger_than_ltl2ba_or_spot(case):
     assert states <= LTL2BA_STATES[case] and states <= SPOT_STATES[case], states
 
 
+@pytest.mark.parametrize("formula, states", [
+    # Each needs a transient state's acceptance set the other way than the construction left it:
+    # off, so the accepting copy the level counter made merges with its twin; on, so the
+    # transient initial state subsumes the G !p1 one. LTL2BA 1.1 builds 3 and 5.
+    ("G(p1 -> G(p0 -> F p3))", 3),
+    ("G !p1 | (!p1 U (p1 & F p0 -> (!p0 U (p3 & !p0 & X(!p0 U p4)))))", 5),
+])
+def test_transient_acceptance_is_free(formula, states):
+    assert translate(formula).num_states == states
+
+
 def test_unsatisfiable_formula_gives_the_empty_automaton():
     b = translate("G a & F !a")
     assert b.num_states == 0 and not b.initial
