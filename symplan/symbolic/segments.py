@@ -96,13 +96,14 @@ class PairTable:
         return not self.pending
 
     def _expand(self, items: Any, cost: int) -> None:
+        # The images are pending raw; the region and the flag of the arriving state are applied
+        # once per layer when it is settled (both distribute over the union of the weights'
+        # images), not once per weight.
         p, mgr = self.product, self.mgr
-        acc, flag = self.accepting, self.flag
         for w, r in p.parts.items():
-            img = p.post(items, r) & self.region
+            img = p.post(items, r)
             if img == mgr.false:
                 continue
-            img = (img & ~acc) | (mgr.exist([self.layout.flag], img) & acc & flag)
             c = cost + w
             self.pending[c] = self.pending[c] | img if c in self.pending else img
 
@@ -119,7 +120,9 @@ class PairTable:
         mgr.counters.fixpoint_iterations += 1
         self.layer_count += 1
         self.horizon = max(self.horizon, c)
-        new = self.pending.pop(c) & ~self.settled
+        acc, flag = self.accepting, self.flag
+        new = self.pending.pop(c) & self.region
+        new = ((new & ~acc) | (mgr.exist([self.layout.flag], new & acc) & flag)) & ~self.settled
         settled_f = self._settled_f | mgr.exist([self.layout.flag], new & self.flag)
         new &= self.flag | ~settled_f
         if new == mgr.false:
