@@ -227,6 +227,7 @@ class _Solver:
             "backend": mgr.backend,
             "reordering": mgr.reordering,
             "method": self.method,
+            "numbering": getattr(enc, "numbering", None),  # an ExplicitEncoding's state codes
             "bounded_searches": self.segments.searches if self.method == "seg" else 0,
             "relation_nodes": self.p.relation_nodes,
             "partition_nodes": self.p.partition_nodes,

@@ -22,7 +22,7 @@ AUTOMATON = translate(specification(parse("GF gather & GF recharge"), PI))
 def test_stats_name_the_backend_method_and_work_done(backend, method):
     lasso = solve(FIG2, AUTOMATON, PI, backend=backend, method=method)
     s = lasso.stats
-    assert (s["backend"], s["method"], s["reordering"]) == (backend, method, False)
+    assert (s["backend"], s["method"], s["reordering"], s["numbering"]) == (backend, method, False, "bfs")
     assert s["relation_nodes"] > 0 and s["largest_set_nodes"] > 0
     assert s["probes"] >= 1 and s["image_ops"] > 0 and s["fixpoint_iterations"] > 0
     assert set(s["seconds"]) == {"encode", "reach", "fair", "threshold", "witness"}
