@@ -136,15 +136,14 @@ def bounded_pre(p: Any, targets: Any, tau: int, s: Any, region: Any) -> tuple[An
     pending: dict[int, Any] = {}
 
     def expand(items: Any, cost: int) -> None:
+        # raw images; the region and the flag are applied once per layer, when it is popped
         for w, r in p.parts.items():
             c = cost + w
             if c > tau:
                 continue
-            img = p.pre(items, r) & region
-            if img == mgr.false:
-                continue
-            img = (img & ~acc) | (mgr.exist(fv, img) & acc & flag)
-            pending[c] = pending[c] | img if c in pending else img
+            img = p.pre(items, r)
+            if img != mgr.false:
+                pending[c] = pending[c] | img if c in pending else img
 
     seeds = targets & s
     expand((seeds & acc & flag) | (seeds & ~acc & ~flag), 0)
@@ -152,7 +151,8 @@ def bounded_pre(p: Any, targets: Any, tau: int, s: Any, region: Any) -> tuple[An
     while pending:
         c = min(pending)
         mgr.counters.fixpoint_iterations += 1
-        new = pending.pop(c) & ~settled
+        new = pending.pop(c) & region
+        new = ((new & ~acc) | (mgr.exist(fv, new & acc) & flag)) & ~settled
         settled_f |= mgr.exist(fv, new & flag)
         new &= flag | ~settled_f
         if new == mgr.false:
