@@ -162,6 +162,39 @@ def _chain(op: str, n: int, left: bool) -> str:
     return text
 
 
+def u_left_fooling_set(n: int) -> list[tuple[list[frozenset], list[frozenset], list[frozenset]]]:
+    """Return 2^(n-1) words (u, v, cycle) proving that every Büchi automaton of u-left n has
+    at least 2^(n-1) states.
+
+    With φ1 = p1 and φk = φ(k-1) U pk, reading a letter turns φk into true when pk holds, else
+    into φk ∧ (what φ(k-1) becomes). So for S ⊆ {2..n}, after u_S = {p1} · ({p1} ∪ {pi : i ∉ S})
+    what remains of φn is the conjunction of the φk, k ∈ S; and v_S = {pk : k ∈ S} · ∅^ω
+    satisfies φk exactly for k ∈ S. Hence u_S v_T satisfies φn iff S ⊆ T: for S ≠ T one of the
+    two crossings fails, so no two u_S can lead an automaton's accepting runs to one state
+    (a fooling set; ``check_fooling_set`` verifies it on the lassos).
+    """
+    from itertools import combinations
+
+    rest = range(2, n + 1)
+    words = []
+    for r in range(n):
+        for subset in combinations(rest, r):
+            u = [frozenset({"p1"}), frozenset({"p1"} | {f"p{i}" for i in rest if i not in subset})]
+            words.append((u, [frozenset(f"p{k}" for k in subset)], [frozenset()]))
+    return words
+
+
+def check_fooling_set(formula: str, words) -> bool:
+    """Tell whether each u·v·cycle^ω satisfies ``formula`` and, for each two, a crossing does not."""
+    from symplan.ltl.lasso import holds_on_lasso
+
+    f = parse(formula)
+    holds = [[holds_on_lasso(f, u + v, c) for v, c in ((v, c) for _, v, c in words)] for u, _, _ in words]
+    return all(holds[i][i] for i in range(len(words))) and all(
+        not (holds[i][j] and holds[j][i]) for i in range(len(words)) for j in range(i)
+    )
+
+
 def _ccj_alpha(n: int) -> str:
     def nest(v: str) -> str:
         text = f"{v}{n}"
@@ -184,7 +217,8 @@ PARAMETRIC = [  # (key, display name, formulas, proved minimum sizes or None)
      [" & ".join(f"F p{i}" for i in range(1, n + 1)) for n in range(1, 6)], [2 ** n for n in range(1, 6)]),
     ("or-gf", "or-gf n=1..6 (GF p1 \\| … \\| GF pn)",
      [" | ".join(f"GF p{i}" for i in range(1, n + 1)) for n in range(1, 7)], None),
-    ("u-left", "u-left n=2..7 ((p1 U p2) U …) U pn", [_chain("U", n, True) for n in range(2, 8)], None),
+    ("u-left", "u-left n=2..7 ((p1 U p2) U …) U pn", [_chain("U", n, True) for n in range(2, 8)],
+     [2 ** (n - 1) for n in range(2, 8)]),
     ("u-right", "u-right n=2..7 p1 U (p2 U (… U pn))", [_chain("U", n, False) for n in range(2, 8)], None),
     ("ccj-alpha", "ccj-alpha n=1..3", [_ccj_alpha(n) for n in range(1, 4)], None),
     ("fair-response", "fair response θn n=1..4 (GO01)", [_fair_response(n) for n in range(1, 5)], None),
@@ -348,6 +382,9 @@ def main(argv=None) -> int:
     else:
         ltl2ba = LTL2BA_MEASURED
         missions = LTL2BA_MISSIONS
+    for n in range(2, 8):  # the u-left minimum in the table rests on these
+        if not check_fooling_set(_chain("U", n, True), u_left_fooling_set(n)):
+            raise AssertionError(f"the u-left n={n} fooling set does not hold")
     out = []
     out.append("## Missions A–G (paper, section 5.2)\n")
     out.append("| case | states | transitions | plain GO01 (ours, no reductions) | LTL2BA 1.1 | Spot 2.12 `ltl2tgba -B` | seconds |")
@@ -412,7 +449,10 @@ states of the never claim LTL2BA prints for the formula written in its SPIN synt
 formula where our automaton is larger.
 
 "Proved minimum" for the parametric families is the proved minimum size of a Büchi automaton
-(Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f).
+(Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f; for u-left, 2^(n-1) by the
+fooling set of `u_left_fooling_set` in the script, which checks it on every run). So u-left's
+doubling is the language's, not the translator's: no reduction or rewrite can remove it, and
+LTL2BA 1.1 (2, 6, 15, 37, 89, 209) is above the minimum from n=3 on.
 """
 
 if __name__ == "__main__":

@@ -120,6 +120,16 @@ def test_transient_acceptance_is_free(formula, states):
     assert translate(formula).num_states == states
 
 
+def test_u_left_reaches_its_minimum():
+    # ((p1 U p2) U …) U pn needs 2^(n-1) states in any Büchi automaton (fooling set in
+    # benchmarks/translator_sizes.py, u_left_fooling_set); LTL2BA 1.1 builds 2, 6, 15, 37, 89.
+    for n in range(2, 7):
+        text = "p1"
+        for i in range(2, n + 1):
+            text = f"({text} U p{i})"
+        assert translate(text).num_states == 2 ** (n - 1), n
+
+
 def test_unsatisfiable_formula_gives_the_empty_automaton():
     b = translate("G a & F !a")
     assert b.num_states == 0 and not b.initial
