@@ -20,6 +20,8 @@ What an encoding provides (all BDDs over the ``layout`` it is given):
     propositions      the propositions some state carries
     bit_order         optional: the system bits ``(field, level)`` top of the order first (default
                       ``None``: all fields interleaved by significance, least significant bits aligned)
+    source_placement  optional: ``"interleaved"`` (default) or ``"bottom"``, where the pair search's
+                      source bits go (``Layout``'s ``sources``)
     valid(layout)     the codes that are states (default: all codes)
     initial(layout)   the initial state(s), over ``cur`` bits
     label(layout, p)  the states where proposition ``p`` holds, over ``cur`` bits (false if none)
@@ -98,6 +100,11 @@ class SystemEncoding(ABC):
         """Return the system bits as ``(field, level)``, top of the variable order first; ``None``: interleave by significance."""
         return None
 
+    @property
+    def source_placement(self) -> str:
+        """Return where the segment-source bits go: ``"interleaved"`` (local segments) or ``"bottom"`` (see ``Layout``)."""
+        return "interleaved"
+
     def valid(self, layout: Layout):
         """Return the codes that are states (default: every code of the fields)."""
         return layout.bdd.true
@@ -131,9 +138,15 @@ class ExplicitEncoding(SystemEncoding):
     high bits: a road map listed in any order then has a relation BDD about half as large and
     images ~5× cheaper (3000-state geometric graph, benchmarks/symbolic.md); a graph without
     locality (uniform random) is neither helped nor hurt. ``"given"`` keeps the system's indices.
+
+    ``source_placement`` is ``"bottom"`` when the codes show no locality — at least
+    ``LOCAL_MIN_STATES`` states and a mean code distance across an edge of at least
+    ``LOCAL_MAX_SPREAD`` × |Q| (measured: ≤ 0.02 for road maps numbered breadth-first, ≈ 0.25 for
+    uniform random graphs, ≈ 0.33 for shuffled codes) — else ``"interleaved"``.
     """
 
     NUMBERINGS = ("bfs", "given")
+    LOCAL_MIN_STATES, LOCAL_MAX_SPREAD = 2000, 0.1
 
     def __init__(self, ts: WeightedTS, numbering: str = "bfs"):
         if numbering not in self.NUMBERINGS:
@@ -148,8 +161,17 @@ class ExplicitEncoding(SystemEncoding):
         ints, self._scale = ts.integer_weights
         code = self.code
         self._by_weight: dict[int, list[tuple[int, int]]] = {}
+        spread = 0
         for (src, dst, _), w in zip(ts.edges, ints):
             self._by_weight.setdefault(w, []).append((code[src], code[dst]))
+            spread += abs(code[src] - code[dst])
+        n = ts.num_states
+        local = n < self.LOCAL_MIN_STATES or spread < self.LOCAL_MAX_SPREAD * n * max(1, len(ts.edges))
+        self._sources = "interleaved" if local else "bottom"
+
+    @property
+    def source_placement(self) -> str:
+        return self._sources
 
     @property
     def fields(self) -> tuple[Field, ...]:

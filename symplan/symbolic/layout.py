@@ -11,7 +11,8 @@ copies that sit next to each other in the variable order:
     src   the start of a segment (pair search) ``x3^``
 
 Order, top to bottom: the system fields interleaved by bit significance (aligned at the least
-significant bit, most significant first), then the Büchi bits, then the one "F seen" flag bit.
+significant bit, most significant first), then the Büchi bits, then the one "F seen" flag bit
+(the ``src`` copies may instead all go below the flag: ``Layout``'s ``sources``).
 Interleaving each bit with its primed copy keeps relations small (a 2^20-state grid relation
 grew from ~160 nodes to ~3 million without it); interleaving x with y helps grids 13–24×
 (SYMBOLIC.md, "Variable order").
@@ -26,13 +27,15 @@ import bisect
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
-__all__ = ["Field", "Layout", "Vec", "BUCHI", "bits_for", "from_sorted_keys"]
+__all__ = ["Field", "Layout", "Vec", "BUCHI", "SOURCE_PLACEMENTS", "bits_for", "from_sorted_keys"]
 
 #: name of the automaton's field; system field names must not start with an underscore.
 BUCHI = "_buchi"
 _FLAG = "_flag"
 _COPIES = ("cur", "nxt", "src")
 _SUFFIX = {"cur": "", "nxt": "'", "src": "^"}
+#: where the ``src`` copies sit in the order (``Layout``'s ``sources``).
+SOURCE_PLACEMENTS = ("interleaved", "bottom")
 
 
 def bits_for(count: int) -> int:
@@ -183,11 +186,16 @@ class Layout:
     buchi_states : number of automaton states (0: no Büchi field).
     bit_order : optionally, every system bit as ``(field, level)`` (level 0 = least significant),
         top of the order first, instead of the interleaving by significance; e.g. a grid's
-        heading above its coordinates. Each bit keeps its primed and source copies beside it.
+        heading above its coordinates. Each bit keeps its primed (and source) copy beside it.
+    sources : ``"interleaved"`` (default) puts each source bit beside its state bit: segments
+        that end near their start (grids, road maps numbered breadth-first) keep the pair table
+        small. ``"bottom"`` puts all source bits below everything else, so the pair table is, for
+        each state, the set of sources that reached it: measured 2–3.6× faster pair searches on
+        random graphs, whose segments end anywhere, and 1.3–10× slower ones on local systems.
     """
 
     def __init__(self, bdd: Any, fields: Sequence[Field], buchi_states: int,
-                 bit_order: Sequence[tuple[str, int]] | None = None):
+                 bit_order: Sequence[tuple[str, int]] | None = None, sources: str = "interleaved"):
         self.bdd = bdd
         for f in fields:
             if not f.name or f.name.startswith("_") or not f.name.isidentifier():
@@ -207,12 +215,16 @@ class Layout:
         wanted = {(f.name, level) for f in self.system_fields for level in range(f.width)}
         if len(bit_order) != len(wanted) or set(bit_order) != wanted:
             raise ValueError("bit_order must list every (field, level) of the system's fields exactly once")
-        for name, level in bit_order:
-            order += [self.bit(name, level, c) for c in _COPIES]
-        for f in buchi:
-            for level in reversed(range(f.width)):
-                order += [self.bit(f.name, level, c) for c in _COPIES]
+        if sources not in SOURCE_PLACEMENTS:
+            raise ValueError(f"unknown source placement {sources!r}; choose one of {', '.join(SOURCE_PLACEMENTS)}")
+        self.sources = sources
+        beside = _COPIES if sources == "interleaved" else ("cur", "nxt")
+        bits = list(bit_order) + [(f.name, level) for f in buchi for level in reversed(range(f.width))]
+        for name, level in bits:
+            order += [self.bit(name, level, c) for c in beside]
         order.append(_FLAG)
+        if sources == "bottom":
+            order += [self.bit(name, level, "src") for name, level in bits]
         bdd.declare(*order)
         self.order = tuple(order)
         self.flag = _FLAG

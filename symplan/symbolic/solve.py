@@ -84,7 +84,8 @@ class _Solver:
         self.encoding, self.automaton, self.cost, self.method = encoding, automaton, cost, method
         self.clock = time.perf_counter()
         self.mgr = Manager(backend, reordering, max_memory, size_hint=encoding.num_states * automaton.num_states)
-        self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states, bit_order=encoding.bit_order)
+        self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states, bit_order=encoding.bit_order,
+                             sources=encoding.source_placement)
         self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
         self._lap("encode")
 
@@ -228,6 +229,7 @@ class _Solver:
             "reordering": mgr.reordering,
             "method": self.method,
             "numbering": getattr(enc, "numbering", None),  # an ExplicitEncoding's state codes
+            "sources": lay.sources,
             "bounded_searches": self.segments.searches if self.method == "seg" else 0,
             "relation_nodes": self.p.relation_nodes,
             "partition_nodes": self.p.partition_nodes,

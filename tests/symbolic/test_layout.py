@@ -120,3 +120,12 @@ def test_an_encoding_may_choose_its_bit_order():
     assert [mgr.bdd.level_of_var(v) for v in lay.order] == list(range(len(lay.order)))
     with pytest.raises(ValueError, match="exactly once"):
         Layout(Manager("cudd").bdd, (Field("x", 2),), 1, bit_order=[("x", 0)])
+
+
+def test_source_bits_may_go_below_everything():
+    mgr = Manager("cudd")
+    lay = Layout(mgr.bdd, (Field("x", 2),), 2, sources="bottom")
+    assert lay.order == ("x1", "x1'", "x0", "x0'", "_buchi0", "_buchi0'", "_flag", "x1^", "x0^", "_buchi0^")
+    assert lay.sources == "bottom" and Layout(Manager("cudd").bdd, (Field("x", 2),), 2).sources == "interleaved"
+    with pytest.raises(ValueError, match="interleaved"):
+        Layout(Manager("cudd").bdd, (Field("x", 2),), 1, sources="top")
