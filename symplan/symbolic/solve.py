@@ -49,6 +49,10 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
     Parameters
     ----------
     system : an explicit ``WeightedTS`` or any ``SystemEncoding`` (e.g. an arithmetic road grid).
+        A ``WeightedTS`` is encoded by ``ExplicitEncoding``: breadth-first state codes, and the
+        pair search's source bits at the bottom when those codes show no locality (``stats``
+        report ``numbering`` and ``sources``); pass ``ExplicitEncoding(ts, "given")`` to keep
+        the system's own indices.
     automaton : the Büchi automaton of φ (state-based, guards over the system's propositions).
     pi : the optimizing proposition, a propositional formula.
     cost : ``suffix`` (C), ``run`` (C′) or ``lex`` (C′ among the C-optimal runs).
