@@ -392,8 +392,9 @@ def set_transient_acceptance(g: Graph, accepting: bool) -> Graph:
 
 def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True) -> Graph:
     """Alternate direct (and, if ``reverse``, reverse) simulation reductions and trimming until
-    nothing changes; on a state-based ``g`` each round runs with the transient states first
-    non-accepting, then accepting (the result keeps them non-accepting).
+    nothing changes. Each round simulates with the transient states (or edges) non-accepting;
+    on a state-based ``g`` that has transient states it then runs once more with them
+    accepting (the result keeps them non-accepting).
 
     A generalized ``g`` only gets the non-accepting view: with marks on transient edges, edges
     into a state would be pruned in favour of a state that reaches it by a transient edge,
@@ -403,12 +404,16 @@ def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True) -> Graph:
     g = trim(merge_parallel(g))
     for _ in range(rounds):
         before = (g.num_states, len(g.edges))
-        for view in (False, True) if g.accepting is not None else (False,):
-            g = set_transient_acceptance(g, view)
-            g = trim(direct_reduce(g))
-            if reverse:
-                g = trim(reverse_reduce(g))
-        g = set_transient_acceptance(g, False)
+        g = trim(direct_reduce(set_transient_acceptance(g, False)))
+        if reverse:
+            g = trim(reverse_reduce(g))
+        if g.accepting is not None:
+            lifted = set_transient_acceptance(g, True)
+            if lifted is not g:  # there are transient states
+                g = trim(direct_reduce(lifted))
+                if reverse:
+                    g = trim(reverse_reduce(g))
+                g = set_transient_acceptance(g, False)
         if (g.num_states, len(g.edges)) == before:
             break
     return g
