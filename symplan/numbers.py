@@ -13,7 +13,7 @@ from decimal import Decimal
 from fractions import Fraction
 from typing import Any
 
-__all__ = ["to_fraction", "decimal_text", "json_value", "dumps"]
+__all__ = ["to_fraction", "decimal_text", "json_value", "dumps", "loads", "MAX_EXPONENT"]
 
 
 def to_fraction(value: Any) -> Fraction:
@@ -27,9 +27,7 @@ def to_fraction(value: Any) -> Fraction:
     if isinstance(value, (int, Fraction)):
         return Fraction(value)
     if isinstance(value, Decimal):
-        if not value.is_finite():
-            raise ValueError(f"{value} is not a finite number")
-        return Fraction(value)
+        return _decimal_fraction(value, value)
     if isinstance(value, float):
         # A float reached us from Python code: read it as the decimal it prints as.
         if value != value or value in (float("inf"), float("-inf")):
@@ -46,10 +44,21 @@ def to_fraction(value: Any) -> Fraction:
             d = Decimal(text)
         except ArithmeticError:
             raise ValueError(f"{value!r} is not a number") from None
-        if not d.is_finite():
-            raise ValueError(f"{value!r} is not a finite number")
-        return Fraction(d)
+        return _decimal_fraction(d, value)
     raise ValueError(f"{value!r} is not a number")
+
+
+#: Decimal exponents beyond this are refused: 1e999999999 would build a billion-digit integer.
+MAX_EXPONENT = 1000
+
+
+def _decimal_fraction(d: Decimal, shown: Any) -> Fraction:
+    shown = repr(shown) if isinstance(shown, str) else str(shown)
+    if not d.is_finite():
+        raise ValueError(f"{shown} is not a finite number")
+    if d and abs(d.adjusted()) > MAX_EXPONENT:
+        raise ValueError(f"{shown} is out of range (magnitude beyond 10^±{MAX_EXPONENT})")
+    return Fraction(d)
 
 
 def decimal_text(value: Fraction) -> str | None:
@@ -75,36 +84,54 @@ def decimal_text(value: Fraction) -> str | None:
     return f"{sign}{mag[:-digits]}.{mag[-digits:]}"
 
 
-_MARK = "\u0000num:"
-
-
-def json_value(value: Fraction | Decimal | int) -> Any:
-    """Return a JSON-ready stand-in for an exact number (resolved by ``dumps``)."""
-    if isinstance(value, bool):
-        return value
-    if isinstance(value, int):
+def json_value(value: Fraction | Decimal | int) -> int | str | Fraction:
+    """Return ``value`` as ``dumps`` writes it: an int, an exact Fraction, or ``"p/q"`` text."""
+    if isinstance(value, (bool, int)):
         return value
     frac = Fraction(value)
-    text = decimal_text(frac)
-    if text is None:
+    if decimal_text(frac) is None:
         return f"{frac.numerator}/{frac.denominator}"
-    return _MARK + text
+    return frac
 
 
-def _prepare(obj: Any) -> Any:
+def _encode(obj: Any, indent: int | None, level: int, out: list[str]) -> None:
     if isinstance(obj, (Fraction, Decimal)):
-        return json_value(obj)
-    if isinstance(obj, dict):
-        return {k: _prepare(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_prepare(v) for v in obj]
-    return obj
+        value = json_value(obj)
+        out.append(json.dumps(value) if isinstance(value, str) else decimal_text(Fraction(value)))
+    elif obj is None or isinstance(obj, (bool, int, float, str)):
+        out.append(json.dumps(obj))
+    elif isinstance(obj, dict):
+        _encode_items(
+            [(json.dumps(str(k)) + ": ", v) for k, v in obj.items()], "{", "}", indent, level, out
+        )
+    elif isinstance(obj, (list, tuple)):
+        _encode_items([("", v) for v in obj], "[", "]", indent, level, out)
+    else:
+        raise TypeError(f"{type(obj).__name__} is not JSON serializable")
 
 
-def dumps(obj: Any, **kwargs: Any) -> str:
-    """Serialize ``obj`` to JSON, writing ``Fraction``/``Decimal`` values as exact numbers."""
-    text = json.dumps(_prepare(obj), **kwargs)
-    return re.sub(r'"\\u0000num:(-?[0-9.]+)"', r"\1", text)
+def _encode_items(items, open_: str, close: str, indent: int | None, level: int, out: list[str]) -> None:
+    if not items:
+        out.append(open_ + close)
+        return
+    out.append(open_)
+    inner = "" if indent is None else "\n" + " " * (indent * (level + 1))
+    for k, (key, value) in enumerate(items):
+        out.append(("," if k else "") + (inner if indent is not None else ("" if not k else " ")))
+        out.append(key)
+        _encode(value, indent, level + 1, out)
+    out.append(("" if indent is None else "\n" + " " * (indent * level)) + close)
+
+
+def dumps(obj: Any, *, indent: int | None = None) -> str:
+    """Serialize ``obj`` to JSON, writing ``Fraction``/``Decimal`` values as exact numbers.
+
+    A value with a finite decimal expansion is written as that decimal (``6.23``), any other as
+    the string ``"p/q"`` (CONTRACTS.md). Layout matches ``json.dumps`` with the same ``indent``.
+    """
+    out: list[str] = []
+    _encode(obj, indent, 0, out)
+    return "".join(out)
 
 
 def loads(text: str) -> Any:

@@ -89,8 +89,10 @@ class SystemBuilder:
         if w is None:
             try:
                 w = to_fraction(weight)
-            except (ValueError, TypeError):
+            except TypeError:
                 raise ModelError(f"{edge_name(src, dst)}: weight {weight!r} is not a number") from None
+            except ValueError as err:  # the reason names the value: not a number, out of range, ...
+                raise ModelError(f"{edge_name(src, dst)}: weight {err}") from None
             if w <= 0:
                 raise ModelError(f"{edge_name(src, dst)}: weight {_number_text(w)} is not positive")
             if key is not None:

@@ -66,6 +66,8 @@ def _parse(text: str, where: str) -> Any:
         ) from None
     except ValueError as err:  # NaN / Infinity, which Python's json would otherwise accept
         raise FormatError(f"not JSON: {err}", where) from None
+    except RecursionError:
+        raise FormatError("not JSON that symplan reads: nested too deeply", where) from None
 
 
 def _check_keys(obj: _Object, allowed: tuple[str, ...], what: str, where: str) -> None:

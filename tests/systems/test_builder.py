@@ -73,7 +73,7 @@ def test_duplicate_edges_keep_the_smallest_weight_whatever_the_order():
         (lambda b: b.add_state("c", props=[3]), "state 'c': proposition 3 is not a non-empty string"),
         (lambda b: b.add_state("c", pos=(1,)), "state 'c': pos (1,) is not two numbers"),
         (lambda b: b.add_edge("a", "b", -1), "edge 'a' -> 'b': weight -1 is not positive"),
-        (lambda b: b.add_edge("a", "b", float("nan")), "edge 'a' -> 'b': weight nan is not a number"),
+        (lambda b: b.add_edge("a", "b", float("nan")), "edge 'a' -> 'b': weight nan is not a finite number"),
         (lambda b: b.add_edge("a", "b", None), "edge 'a' -> 'b': weight None is not a number"),
         (lambda b: (b.add_edge("b", "a", 1), b.add_edge("a", "b", True)), "edge 'a' -> 'b': weight True is not a number"),
     ],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from fractions import Fraction
 from pathlib import Path
 
@@ -139,3 +140,22 @@ def test_duplicate_edges_keep_the_cheapest_and_warn():
     assert str(caught[0].message) == (
         "dup.json: edge 'q0' -> 'q1' is given 2 times (weights 3, 1.5); keeping the smallest, 1.5"
     )
+
+
+@pytest.mark.parametrize(
+    "weight, message",
+    [
+        ("1e5000", "weight 1E+5000 is out of range"),
+        ('"1e999999999"', "weight '1e999999999' is out of range"),  # would build a 10^1e9 integer
+        ('"1/0"', "weight '1/0' divides by zero"),
+    ],
+)
+def test_weights_that_cannot_be_exact_numbers_are_rejected_by_name(weight, message):
+    text = '{"initial": "a", "states": {"a": {"props": []}}, "edges": [{"from": "a", "to": "a", "weight": %s}]}'
+    with pytest.raises(ModelError, match=re.escape(message)):
+        read_system(text % weight, "w.json")
+
+
+def test_json_nested_beyond_the_parser_is_a_format_error():
+    with pytest.raises(FormatError, match="nested too deeply"):
+        read_system("[" * 100_000, "deep.json")
