@@ -211,8 +211,14 @@ def degeneralize_best(
         return finish(g)
     g = drop_implied_marks(g)
     best = None
+    seen = set()
     for order, enter in _candidates(g, max_states)[:tries]:
-        h = finish(degeneralize(reorder_marks(g, order), max_states, enter))
+        h = degeneralize(reorder_marks(g, order), max_states, enter)
+        key = (h.initial, h.edges, h.accepting)
+        if key in seen:  # orders that differ only on marks no edge tells apart
+            continue
+        seen.add(key)
+        h = finish(h)
         if best is None or (h.num_states, len(h.edges)) < (best.num_states, len(best.edges)):
             best = h
     return best
