@@ -21,6 +21,7 @@ from .systems.roads import UNITS
 from .systems.ts import WeightedTS
 
 __all__ = [
+    "format_table",
     "CAR_SPEED",
     "PaperRow",
     "Mission",
@@ -136,8 +137,8 @@ class CaseRow:
             "reachable_states": self.reachable_states,
             "cost": self.cost,
             "unit": self.unit,
-            "cost_m": round(float(self.cost_m), 4),
-            "travel_min": round(float(self.travel_min), 3),
+            "cost_m": self.cost_m,  # exact: inches × 0.0254
+            "travel_min": round(float(self.travel_min), 3),  # a reading at the car's speed, rounded
             "prefix": list(self.prefix),
             "suffix": list(self.suffix),
             "seconds": {k: round(v, 6) for k, v in self.seconds.items()},
@@ -271,3 +272,31 @@ def run_cases(missions: MissionSet | None = None, *, system: str | Path | None =
         if on_row is not None:
             on_row(rows[-1])
     return rows
+
+
+def format_table(rows: list[CaseRow], missions: MissionSet) -> str:
+    """Format the rows as Table 1, ours | the paper's, one line per case, with the notes below it."""
+
+    def pair(ours: str, paper: str) -> str:
+        return f"{ours:>6} | {paper:<6}"
+
+    head = (f"{'case':<4}  {'Büchi states':^15}  {'product states':^15}  {'max dist. (m)':^15}  "
+            f"{'travel (min)':^15}  {'translate s':>11}  {'plan s':>7}")
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        p = r.paper
+        lines.append(
+            f"{r.case:<4}  {pair(str(r.buchi_states), str(p.buchi_states) if p else '-'):^15}  "
+            f"{pair(str(r.product_states), str(p.product_states) if p else '-'):^15}  "
+            f"{pair(f'{float(r.cost_m):.2f}', f'{float(p.length_m):.2f}' if p else '-'):^15}  "
+            f"{pair(f'{float(r.travel_min):.1f}', f'{float(p.time_min):.1f}' if p else '-'):^15}  "
+            f"{r.seconds.get('translate', 0.0):>11.3f}  {r.seconds.get('plan', 0.0):>7.3f}"
+        )
+    backend = f", backend {rows[0].backend}" if rows and rows[0].backend else ""
+    lines.append("")
+    lines.append(f"ours | paper. Engine {rows[0].engine if rows else '-'}{backend}; every plan verified. "
+                 f"System {rows[0].system if rows else missions.system} (lengths in {missions.unit}; "
+                 f"1 in = 0.0254 m).")
+    lines.append(f"Travel time at the car's speed {float(CAR_SPEED) * 100:.3f} cm/s (Table 1's lengths over "
+                 "its observed times). The paper's Büchi automata are LTL2BA's; its times ~1-8 s (2.8 GHz, 2011).")
+    return "\n".join(lines)

@@ -1,7 +1,9 @@
 """The ``symplan`` command: argument parsing, output, and the only place errors become exit codes.
 
 Exit codes: 0 success; 1 no run satisfies the specification (or nothing found); 2 bad input
-or usage — one line ``symplan: error: ...`` on stderr, no traceback. With ``--json`` stdout
+or usage — one line ``symplan: error: ...`` on stderr, no traceback (on a terminal a syntax
+error adds the formula with a caret under the fault; ``--json`` gives it as "context"); 3 an internal error, i.e. a bug in symplan (a plan that
+fails its own verification, an unexpected exception), also one line. With ``--json`` stdout
 carries exactly one JSON document in every case (CONTRACTS.md).
 
 Each subcommand is a pair ``_add_NAME(subparsers)`` / ``_run_NAME(args, out)``; ``out`` collects
@@ -15,7 +17,7 @@ import sys
 from typing import Any, Callable
 
 from . import numbers
-from .errors import Infeasible, SymplanError
+from .errors import Infeasible, LTLSyntaxError, SymplanError, VerificationError
 
 __all__ = ["main"]
 
@@ -25,6 +27,11 @@ class UsageError(Exception):
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        # No abbreviations: ``--js`` must not pass for ``--json`` (the error path looks for --json).
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
     def error(self, message: str):  # argparse would print usage and exit; we want one line
         raise UsageError(message)
 
@@ -117,7 +124,7 @@ def _add_plan(p: argparse.ArgumentParser) -> None:
     p.add_argument("-f", "--formula", help="the LTL mission; G F pi is conjoined when it is absent")
     p.add_argument("--pi", required=True, help="the optimizing proposition, a propositional formula (e.g. 'u1 | u2')")
     p.add_argument("--automaton", metavar="FILE.hoa",
-                   help="the mission as a Büchi automaton (HOA v1) instead of --formula")
+                   help="the mission as a Büchi automaton (HOA v1, or a SPIN never claim) instead of --formula")
     p.add_argument("--engine", choices=("symbolic", "explicit"), default="symbolic", help="default symbolic")
     p.add_argument("--cost", choices=COST_MODES, default="suffix",
                    help="suffix: minimize C (eq. 2, default); run: C' (eq. 5); lex: C' among the runs minimizing C")
@@ -134,6 +141,8 @@ def _run_plan(args, out: Output) -> int:
 
     if (args.formula is None) == (args.automaton is None):
         raise UsageError("give the mission with either --formula or --automaton FILE.hoa")
+    if args.max_states < 1:
+        raise UsageError(f"--max-states must be at least 1, not {args.max_states}")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -141,9 +150,7 @@ def _run_plan(args, out: Output) -> int:
             pi = parse_propositional(args.pi, what="--pi")
             automaton = None
             if args.automaton is not None:
-                from .automata.hoa import load_hoa
-
-                automaton = load_hoa(args.automaton)
+                automaton = _load_automaton(args.automaton)
             result = make_plan(system, args.formula, pi, automaton=automaton, engine=args.engine,
                                cost=args.cost, max_states=args.max_states)
         finally:
@@ -169,6 +176,22 @@ def _run_plan(args, out: Output) -> int:
               f"{result.reachable_states} reachable")
     out.write("seconds: " + ", ".join(f"{k} {v:.3f}" for k, v in result.seconds.items()))
     return 0
+
+
+def _load_automaton(path: str):
+    """Read a Büchi automaton file: a SPIN never claim if it says ``never``, else HOA v1."""
+    import re
+
+    from .automata.hoa import read_hoa
+    from .automata.neverclaim import read_never_claim
+    from .textfile import read_text
+
+    text = read_text(path)
+    # A never claim starts with ``never`` after optional comments; HOA with ``HOA:``.
+    body = re.sub(r"/\*.*?\*/|//[^\n]*", "", text, flags=re.S).lstrip()
+    if body.startswith("never"):
+        return read_never_claim(text, where=path)
+    return read_hoa(text, where=path)
 
 
 # ---- bench (issue 7) ------------------------------------------------------------------------
@@ -208,7 +231,10 @@ def _run_bench(args, out: Output) -> int:
     bench.validate(args.grid, args.mission, engines, args.density, args.timeout, args.memory_mb, args.length_period)
     total = len(args.grid) * len(engines)
     count = [0]
-    rows_file = open(args.rows, "a", encoding="utf-8") if args.rows else None
+    try:
+        rows_file = open(args.rows, "a", encoding="utf-8") if args.rows else None
+    except OSError as err:
+        raise SymplanError(f"{args.rows}: cannot write the rows: {err.strerror or err}") from None
 
     def on_row(row):
         count[0] += 1
@@ -254,7 +280,7 @@ def _add_cases(p: argparse.ArgumentParser) -> None:
 
 
 def _run_cases(args, out: Output) -> int:
-    from .cases import load_missions, run_cases
+    from .cases import format_table, load_missions, run_cases
 
     missions = load_missions(args.missions)
 
@@ -266,37 +292,8 @@ def _run_cases(args, out: Output) -> int:
     if args.json:
         out.json([r.to_json() for r in rows])
         return 0
-    out.write(_cases_table(rows, missions))
+    out.write(format_table(rows, missions))
     return 0
-
-
-def _cases_table(rows, missions) -> str:
-    """Format the rows as Table 1, ours | the paper's, one line per case."""
-    from .cases import CAR_SPEED
-
-    def pair(ours: str, paper: str) -> str:
-        return f"{ours:>6} | {paper:<6}"
-
-    head = (f"{'case':<4}  {'Büchi states':^15}  {'product states':^15}  {'max dist. (m)':^15}  "
-            f"{'travel (min)':^15}  {'translate s':>11}  {'plan s':>7}")
-    lines = [head, "-" * len(head)]
-    for r in rows:
-        p = r.paper
-        lines.append(
-            f"{r.case:<4}  {pair(str(r.buchi_states), str(p.buchi_states) if p else '-'):^15}  "
-            f"{pair(str(r.product_states), str(p.product_states) if p else '-'):^15}  "
-            f"{pair(f'{float(r.cost_m):.2f}', f'{float(p.length_m):.2f}' if p else '-'):^15}  "
-            f"{pair(f'{float(r.travel_min):.1f}', f'{float(p.time_min):.1f}' if p else '-'):^15}  "
-            f"{r.seconds.get('translate', 0.0):>11.3f}  {r.seconds.get('plan', 0.0):>7.3f}"
-        )
-    backend = f", backend {rows[0].backend}" if rows and rows[0].backend else ""
-    lines.append("")
-    lines.append(f"ours | paper. Engine {rows[0].engine if rows else '-'}{backend}; every plan verified. "
-                 f"System {rows[0].system if rows else missions.system} (lengths in {missions.unit}; "
-                 f"1 in = 0.0254 m).")
-    lines.append(f"Travel time at the car's speed {float(CAR_SPEED) * 100:.3f} cm/s (Table 1's lengths over "
-                 "its observed times). The paper's Büchi automata are LTL2BA's; its times ~1-8 s (2.8 GHz, 2011).")
-    return "\n".join(lines)
 
 
 # ---- road (issue 5) -------------------------------------------------------------------------
@@ -306,12 +303,15 @@ def _add_road(p: argparse.ArgumentParser) -> None:
                        description="compile a road network (TOML) to a weighted transition system (JSON)")
     c.add_argument("roads", metavar="ROADS.toml")
     c.add_argument("-o", "--output", metavar="TS.json", default=None, help="write here (default: stdout)")
+    c.add_argument("--json", action="store_true",
+                   help="with -o: print a JSON summary (without -o the system itself is the JSON document)")
     s = sub.add_parser("show", help="draw a road network (needs matplotlib)",
                        description="draw a road network (needs matplotlib)")
     s.add_argument("roads", metavar="ROADS.toml")
     s.add_argument("-o", "--output", metavar="PNG", default=None,
                    help="the picture file (default: ROADS.png beside the TOML file)")
     s.add_argument("--names", action="store_true", help="label every state of the compiled system")
+    s.add_argument("--json", action="store_true", help="print a JSON summary of what was drawn")
 
 
 def _run_road(args, out: Output) -> int:
@@ -334,6 +334,8 @@ def _run_road(args, out: Output) -> int:
             except OSError as err:
                 raise SymplanError(f"{args.output}: cannot write: {err.strerror or err}") from None
             progress(f"{args.output}: {ts.num_states} states, {ts.num_edges} edges")
+            if args.json:
+                out.json({"status": "ok", "output": args.output, "states": ts.num_states, "edges": ts.num_edges})
         return 0
     from .pictures.network import save_network_picture
 
@@ -341,6 +343,9 @@ def _run_road(args, out: Output) -> int:
     save_network_picture(net, target, state_names=args.names)
     progress(f"{target}: {len(net.intersections)} intersections, {len(net.roads)} roads, "
              f"{len(net.lots)} lots, {len(net.states)} states")
+    if args.json:
+        out.json({"status": "ok", "output": target, "intersections": len(net.intersections),
+                  "roads": len(net.roads), "lots": len(net.lots), "states": len(net.states)})
     return 0
 
 # ---- simulate (issue 6) ---------------------------------------------------------------------
@@ -458,20 +463,36 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(out, wants_json, 2, "error", str(err))
     except Infeasible as err:
         return _fail(out, wants_json, 1, "infeasible", str(err))
+    except VerificationError as err:  # a planner bug: never printed as a plan, never "bad input"
+        return _fail(out, wants_json, 3, "error", f"internal error: {err}")
+    except LTLSyntaxError as err:
+        return _fail(out, wants_json, 2, "error", str(err), context=err.context)
     except SymplanError as err:
         return _fail(out, wants_json, 2, "error", str(err))
     except KeyboardInterrupt:
         return _fail(out, wants_json, 130, "error", "interrupted")
+    except RecursionError:
+        return _fail(out, wants_json, 2, "error", "the input is nested too deeply for symplan")
+    except Exception as err:  # a bug: say so in one line instead of a traceback
+        return _fail(out, wants_json, 3, "error",
+                     f"internal error: {type(err).__name__}: {err} (please report this)")
     out.flush_to(sys.stdout)
     return code
 
 
-def _fail(out: Output, wants_json: bool, code: int, status: str, message: str) -> int:
+def _fail(out: Output, wants_json: bool, code: int, status: str, message: str, context: str = "") -> int:
     message = " ".join(str(message).split())  # one line, always
     if wants_json:
-        sys.stdout.write(numbers.dumps({"status": status, "message": message}) + "\n")
+        document = {"status": status, "message": message}
+        if context:
+            document["context"] = context
+        sys.stdout.write(numbers.dumps(document) + "\n")
     if code == 1 and not wants_json:
         print(f"symplan: {message}", file=sys.stderr)
     elif code != 1:
         print(f"symplan: error: {message}", file=sys.stderr)
+        # Spot's habit, for people: the formula and a caret under the fault. Scripts reading a
+        # pipe keep the one-line contract; JSON carries it as "context".
+        if context and not wants_json and sys.stderr.isatty():
+            print("\n".join("  " + line for line in context.splitlines()), file=sys.stderr)
     return code
