@@ -204,7 +204,7 @@ def _candidates(g: Graph, max_states: int, limit: int = 120) -> list[tuple[tuple
 
 
 def degeneralize_best(
-    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 6
+    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 10
 ) -> Graph:
     """Degeneralize ``g`` in a few promising ways; return the smallest after ``finish``."""
     if g.accepting is not None:
