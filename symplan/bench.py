@@ -66,8 +66,12 @@ class BenchRun:
 
 
 def validate(grids: Iterable, mission: str, engines: Iterable[str], density, timeout: float | None = None,
-             memory_mb: int | None = None, length_period: int = 8) -> None:
+             memory_mb: int | None = None, length_period: int = 8, backend: str | None = None) -> None:
     """Raise ``ModelError`` for anything a benchmark cannot run (before any run starts)."""
+    from .symbolic.manager import BACKENDS
+
+    if backend is not None and backend not in BACKENDS:
+        raise ModelError(f"unknown BDD backend {backend!r}; the backends are {', '.join(BACKENDS)}")
     from .grid_missions import mission as find_mission
     from .systems.grid import grid_spec
 

@@ -228,7 +228,8 @@ def _run_bench(args, out: Output) -> int:
     from . import bench
 
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
-    bench.validate(args.grid, args.mission, engines, args.density, args.timeout, args.memory_mb, args.length_period)
+    bench.validate(args.grid, args.mission, engines, args.density, args.timeout, args.memory_mb, args.length_period,
+                   backend=args.backend)
     total = len(args.grid) * len(engines)
     count = [0]
     try:
@@ -264,7 +265,11 @@ def _run_bench(args, out: Output) -> int:
     bad = sorted({r["grid"] for r in rows if r["agree"] is False})
     if bad:
         progress(f"symplan: the engines disagree on the cost at grid {', '.join(map(str, bad))}")
-        return 1
+        return 3  # one of them has a bug
+    failed = [r for r in rows if r["status"] == "error"]
+    if failed:  # a crash or an unverified plan in a child: the table is printed, the run is not clean
+        progress(f"symplan: {len(failed)} run(s) failed with an error (see the rows' messages)")
+        return 3
     return 0
 
 # ---- cases (issue 5) ------------------------------------------------------------------------

@@ -82,3 +82,8 @@ def test_road_commands_speak_json(capsys, tmp_path):
         "status": "ok", "output": str(tmp_path / "ts.json"), "states": 26, "edges": 63}
     code, out, _ = run(capsys, "road", "compile", str(tmp_path / "missing.toml"), "--json")
     assert code == 2 and json.loads(out)["status"] == "error"
+
+
+def test_bench_rejects_an_unknown_bdd_backend_before_running(capsys):
+    code, out, err = run(capsys, "bench", "--grid", "2", "--backend", "sylvan")
+    assert (code, out) == (2, "") and "unknown BDD backend 'sylvan'" in err
