@@ -45,7 +45,7 @@ def __getattr__(name: str):
 
 # ``plan`` and ``verify`` are both modules and functions: bind the functions eagerly, so that
 # ``symplan.plan`` is the function whichever import came first (plan.py imports its engines lazily).
-from .plan import plan  # noqa: E402
-from .verify import verify  # noqa: E402
+from .plan import plan as plan  # noqa: E402
+from .verify import verify as verify  # noqa: E402
 
 __all__ = sorted([*_EXPORTS, "plan", "verify"])

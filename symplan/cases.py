@@ -7,7 +7,6 @@ every plan) on the testbed's compiled system and returns one ``CaseRow`` per cas
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
@@ -16,7 +15,7 @@ from typing import Any, Callable
 
 
 from .errors import FormatError, SymplanError
-from .textfile import read_text
+from .textfile import parse_toml, read_text
 from .systems.roads import UNITS
 from .systems.ts import WeightedTS
 
@@ -176,10 +175,7 @@ def load_missions(path: str | Path | None = None) -> MissionSet:
     source = Path(path) if path is not None else encodings_dir() / "missions.toml"
     where = str(source)
     text = read_text(source)
-    try:
-        doc = tomllib.loads(text, parse_float=Decimal)
-    except tomllib.TOMLDecodeError as err:
-        raise FormatError(f"malformed TOML: {err}", where) from None
+    doc = parse_toml(text, where)
     system = _text(doc, "system", "top level", where)
     unit = doc.get("unit", "m")
     if unit not in UNITS:

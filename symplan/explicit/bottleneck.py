@@ -127,7 +127,8 @@ def _reach(seg: Segments, ns: int, b: int, starts: np.ndarray, start_cost: np.nd
 
 def _lead(pred: np.ndarray, ns: int, target: int) -> tuple[int, ...]:
     path = path_to(pred, target)
-    assert path[0] == ns
+    if path[0] != ns:  # an internal invariant: survives ``python -O``, unlike an assert
+        raise RuntimeError(f"lead path to {target} does not start at the virtual source {ns}")
     return tuple(path[1:])
 
 

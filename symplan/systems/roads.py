@@ -53,7 +53,6 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from dataclasses import dataclass
 from decimal import Decimal
 from fractions import Fraction
@@ -63,7 +62,7 @@ from typing import Any, Iterator
 
 
 from ..errors import FormatError, ModelError
-from ..textfile import read_text
+from ..textfile import parse_toml, read_text
 from ..numbers import decimal_text, to_fraction
 from .builder import SystemBuilder
 from .ts import WeightedTS
@@ -677,10 +676,7 @@ def read_roads(text: str, where: str = "<roads>") -> RoadNetwork:
     the line or item; a network that is not a valid model (a road to an unknown intersection, a
     lot on a missing road, a non-positive length, a duplicate name) raises ``ModelError``.
     """
-    try:
-        doc = tomllib.loads(text, parse_float=Decimal)
-    except tomllib.TOMLDecodeError as err:
-        raise FormatError(f"malformed TOML: {err}", where) from None
+    doc = parse_toml(text, where)
     return _Reader(text, where).network(doc)
 
 

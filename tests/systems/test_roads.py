@@ -288,3 +288,10 @@ def test_legs_cover_the_compiled_edges_and_drive_the_road(testbed):
 def test_cli_road_needs_an_action(capsys):
     assert main(["road"]) == 2
     assert "compile or show" in capsys.readouterr().err
+
+
+def test_toml_nested_beyond_the_parser_is_a_format_error():
+    from symplan.systems.roads import read_roads
+
+    with pytest.raises(FormatError, match="nested too deeply"):
+        read_roads("a = " + "[" * 3000, "deep.toml")
