@@ -143,13 +143,16 @@ def resource_guard(what: str, max_memory: int | None = None) -> Iterator[None]:
     """Turn the BDD manager's out-of-memory failures inside the block into ``ResourceLimit``."""
     try:
         yield
+        return
     except (MemoryError, ValueError, RuntimeError) as e:
-        if _is_memory_error(e):
-            raise ResourceLimit(
-                f"{what}: the BDD manager ran out of memory (limit {_bytes(max_memory or DEFAULT_MAX_MEMORY)}); "
-                "pass a larger max_memory= or use the explicit engine"
-            ) from None
-        raise
+        if not _is_memory_error(e):
+            raise
+        message = (f"{what}: the BDD manager ran out of memory (limit {_bytes(max_memory or DEFAULT_MAX_MEMORY)}); "
+                   "pass a larger max_memory= or use the explicit engine")
+        # Drop the failure's traceback: its frames hold BDD nodes, which must not outlive their
+        # manager (dd asserts on it when the manager is collected, e.g. on Python 3.13).
+        e.__traceback__ = None
+    raise ResourceLimit(message) from None
 
 
 def _bytes(n: int) -> str:
