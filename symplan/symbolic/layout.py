@@ -259,10 +259,6 @@ class Layout:
         """Return the number of ``cur`` bits of a product state (the ``nvars`` for counting)."""
         return len(self.cur_vars)
 
-    @property
-    def system_bits(self) -> int:
-        return len(self.system_cur_vars)
-
     def cur(self, name: str) -> Vec:
         """Return field ``name`` of the current state as a bit vector."""
         return Vec(self.bdd, self.field_bits(name, "cur"))
