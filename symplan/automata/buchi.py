@@ -13,9 +13,23 @@ from functools import cached_property
 from ..errors import ModelError
 from ..ltl.syntax import FALSE, Formula, evaluate, is_propositional, props
 
-__all__ = ["Buchi", "Edge"]
+__all__ = ["Buchi", "Edge", "unique_names"]
 
 Edge = tuple[int, Formula, int]
+
+
+def unique_names(names: list[str]) -> list[str]:
+    """Return ``names`` with repeats renamed ``name_2``, ``name_3``… (file formats may repeat names)."""
+    seen: set[str] = set()
+    out = []
+    for name in names:
+        base, k = name, 1
+        while name in seen:
+            k += 1
+            name = f"{base}_{k}"
+        seen.add(name)
+        out.append(name)
+    return out
 
 
 @dataclass(frozen=True)

@@ -76,21 +76,19 @@ class Token:
     line: int
 
 
-class GuardParser:
-    """Parse ``or := and (OR and)*``, ``and := unary (AND unary)*``, ``unary := NOT unary | atom``.
+class TokenStream:
+    """A cursor over tokens (ending in an ``eof`` token) for the automata readers' parsers.
 
-    ``atom(parser)`` reads one atom (constant, proposition, parenthesized guard) or raises;
-    ``fail(message, token)`` raises the caller's error. Tokens are consumed from ``pos``.
+    ``fail(message, token)`` returns the reader's error for a token; subclasses or callers
+    supply it.
     """
 
-    def __init__(self, tokens: Sequence[Token], *, not_: str, and_: str, or_: str,
-                 atom: Callable[["GuardParser"], Formula],
-                 fail: Callable[[str, Token], Exception]):
+    def __init__(self, tokens: Sequence[Token]):
         self.tokens = tokens
         self.pos = 0
-        self.ops = (not_, and_, or_)
-        self._atom = atom
-        self.fail = fail
+
+    def fail(self, message: str, tok: Token | None = None) -> Exception:
+        raise NotImplementedError
 
     def peek(self) -> Token:
         return self.tokens[self.pos]
@@ -105,6 +103,22 @@ class GuardParser:
         if tok.kind != kind:
             raise self.fail(f"expected {what}, found {describe(tok)}", tok)
         return self.take()
+
+
+class GuardParser(TokenStream):
+    """Parse ``or := and (OR and)*``, ``and := unary (AND unary)*``, ``unary := NOT unary | atom``.
+
+    ``atom(parser)`` reads one atom (constant, proposition, parenthesized guard) or raises;
+    ``fail(message, token)`` raises the caller's error. Tokens are consumed from ``pos``.
+    """
+
+    def __init__(self, tokens: Sequence[Token], *, not_: str, and_: str, or_: str,
+                 atom: Callable[["GuardParser"], Formula],
+                 fail: Callable[[str, Token], Exception]):
+        super().__init__(tokens)
+        self.ops = (not_, and_, or_)
+        self._atom = atom
+        self.fail = fail  # type: ignore[method-assign]  # the reader's error, per parser
 
     def parse(self) -> Formula:
         """Read one guard."""

@@ -18,8 +18,8 @@ from pathlib import Path
 from ..errors import FormatError
 from ..textfile import read_text
 from ..ltl.syntax import FALSE, TRUE, Formula, Not, Prop, conj
-from .buchi import Buchi
-from .guards import GuardParser, Spelling, Token, describe, print_guard
+from .buchi import Buchi, unique_names
+from .guards import GuardParser, Spelling, Token, TokenStream, describe, print_guard
 
 __all__ = ["read_hoa", "load_hoa", "to_hoa"]
 
@@ -149,32 +149,18 @@ def _kind(acc: _Acc) -> str:
     return "a general Emerson-Lei condition"
 
 
-class _Reader:
+class _Reader(TokenStream):
     def __init__(self, text: str, where: str):
+        super().__init__(_tokenize(text, where))
         self.where = where
-        self.tokens = _tokenize(text, where)
-        self.pos = 0
         self.ap: list[str] = []
         self.aliases: dict[str, Formula] = {}
         self.acc_name = ""
 
-    # -- token helpers
+    # -- token helpers (peek, take, expect: TokenStream)
     def fail(self, message: str, tok: Token | None = None) -> FormatError:
         tok = tok or self.peek()
         return FormatError(message, where=f"{self.where}:{tok.line}")
-
-    def peek(self) -> Token:
-        return self.tokens[self.pos]
-
-    def take(self) -> Token:
-        tok = self.tokens[self.pos]
-        self.pos += 1
-        return tok
-
-    def expect(self, kind: str, what: str) -> Token:
-        if self.peek().kind != kind:
-            raise self.fail(f"expected {what}, found {describe(self.peek())}")
-        return self.take()
 
     def integer(self, what: str) -> int:
         return int(self.expect("int", what).text)
@@ -433,7 +419,7 @@ def _to_buchi(n, starts, declared, ap) -> Buchi:
     (The bit is dropped on targets that are accepting anyway.) Infinitely many accepting
     edges ⟺ infinitely many accepting states visited.
     """
-    base = _unique([str(s) if declared.get(s, (None,))[0] is None else declared[s][0]
+    base = unique_names([str(s) if declared.get(s, (None,))[0] is None else declared[s][0]
                     for s in range(n)])
     out = {s: declared[s][1] if s in declared else [] for s in range(n)}
     mixed = {s for s in range(n) if len({a for _g, _d, a in out[s]}) > 1}
@@ -462,22 +448,10 @@ def _to_buchi(n, starts, declared, ap) -> Buchi:
             explore([(s, False)])
     pairs = sorted(seen)
     index = {p: i for i, p in enumerate(pairs)}
-    names = _unique([base[s] + ("+acc" if b else "") for s, b in pairs])
+    names = unique_names([base[s] + ("+acc" if b else "") for s, b in pairs])
     edges = [(index[(s, b)], g, index[(d, bit(s, d, a))]) for s, b in pairs for g, d, a in out[s]]
     accepting = frozenset(i for (s, b), i in index.items() if b or s in accepting_here)
     return Buchi(names, frozenset(index[p] for p in start), accepting, tuple(edges), ap)
-
-
-def _unique(names: list[str]) -> list[str]:
-    """Keep names, renaming repeats ``name~i`` (HOA names are comments and may repeat)."""
-    seen: set[str] = set()
-    out = []
-    for i, name in enumerate(names):
-        while name in seen:
-            name = f"{name}~{i}"
-        seen.add(name)
-        out.append(name)
-    return out
 
 
 def read_hoa(text: str, where: str = "<hoa>") -> Buchi:

@@ -28,7 +28,7 @@ from pathlib import Path
 from ..errors import FormatError
 from ..textfile import read_text
 from ..ltl.syntax import FALSE, TRUE, Formula, Prop, conj, disj, evaluate, neg, props
-from .buchi import Buchi
+from .buchi import Buchi, unique_names
 from .guards import GuardParser, Spelling, Token, describe, print_guard
 
 __all__ = ["read_never_claim", "load_never_claim", "to_never_claim"]
@@ -418,24 +418,11 @@ class _Reader:
         if 0 in states:
             accepting.add(0)
         index = {v: i for i, v in enumerate(states)}
-        names = _unique([self.nodes[v].labels[0] if self.nodes[v].labels else
+        names = unique_names([self.nodes[v].labels[0] if self.nodes[v].labels else
                          ("accept_all" if v == 0 else f"line{self.nodes[v].line}") for v in states])
         edges = [(index[v], g, index[d]) for v in states for g, d in moves[v]]
         return Buchi(names, frozenset({index[end if entry == 0 else entry]}),
                      frozenset(index[v] for v in accepting if v in index), tuple(edges))
-
-
-def _unique(names: list[str]) -> list[str]:
-    seen: set[str] = set()
-    out = []
-    for name in names:
-        base, k = name, 1
-        while name in seen:
-            k += 1
-            name = f"{base}_{k}"
-        seen.add(name)
-        out.append(name)
-    return out
 
 
 def read_never_claim(text: str, where: str = "<never claim>") -> Buchi:
