@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import time
+import warnings
 from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
@@ -22,7 +23,11 @@ if TYPE_CHECKING:
     from .automata.buchi import Buchi
     from .systems.ts import WeightedTS
 
-__all__ = ["plan", "ENGINES"]
+__all__ = ["plan", "ENGINES", "UnusedPropositionWarning"]
+
+
+class UnusedPropositionWarning(UserWarning):
+    """A mission automaton names propositions that label no state of the system."""
 
 #: Engine name → module providing ``solve(system, automaton, pi, cost="suffix", **options) -> Lasso``.
 ENGINES = {"symbolic": "symplan.symbolic", "explicit": "symplan.explicit"}
@@ -94,7 +99,16 @@ def plan(
 
         automaton = translate(specification(mission, pi), max_states=max_states)
     else:
-        _check_propositions(system, automaton.ap)
+        # An automaton may declare propositions no state carries (tools often keep the whole AP):
+        # they are simply false on every run, so say so instead of refusing the automaton.
+        unused = automaton.ap - system.propositions
+        if unused:
+            warnings.warn(
+                f"the automaton's proposition{'s' if len(unused) > 1 else ''} "
+                f"{', '.join(map(repr, sorted(unused)))} label no state of the system: false on every run",
+                UnusedPropositionWarning,
+                stacklevel=2,
+            )
     seconds["translate"] = time.perf_counter() - start
 
     start = time.perf_counter()

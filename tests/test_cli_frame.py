@@ -87,3 +87,13 @@ def test_road_commands_speak_json(capsys, tmp_path):
 def test_bench_rejects_an_unknown_bdd_backend_before_running(capsys):
     code, out, err = run(capsys, "bench", "--grid", "2", "--backend", "sylvan")
     assert (code, out) == (2, "") and "unknown BDD backend 'sylvan'" in err
+
+
+def test_automaton_propositions_no_state_carries_are_false_with_a_warning(capsys, tmp_path):
+    hoa = tmp_path / "extra.hoa"
+    hoa.write_text('HOA: v1\nStates: 1\nStart: 0\nAP: 2 "upload" "door"\nacc-name: Buchi\n'
+                   'Acceptance: 1 Inf(0)\n--BODY--\nState: 0 {0}\n[!1] 0\n--END--\n')
+    code, out, err = run(capsys, "plan", FIG2, "--automaton", str(hoa), "--pi", "upload", "--json")
+    assert code == 0 and json.loads(out)["status"] == "ok"
+    assert err == ("symplan: warning: the automaton's proposition 'door' label no state of the system: "
+                   "false on every run\n")

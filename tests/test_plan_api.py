@@ -106,9 +106,14 @@ def test_unknown_propositions_are_listed_with_the_known_ones(engines):
         "unknown propositions 'gahter', 'uplaod'; the system's propositions are "
         "'gather', 'recharge', 'upload'"
     )
-    with pytest.raises(UnknownPropositionError, match="unknown proposition 'lot'"):
-        symplan.plan(FIG2, None, "upload", automaton=gf_automaton("lot"), engine="explicit")
     assert engines == []
+
+
+def test_automaton_propositions_no_state_carries_are_false_and_said_so(engines):
+    # An automaton may declare propositions the system lacks: false everywhere, with a warning.
+    with pytest.warns(UserWarning, match="proposition 'lot' label no state of the system"):
+        with pytest.raises(Infeasible):
+            symplan.plan(FIG2, None, "upload", automaton=gf_automaton("lot"), engine="explicit")
 
 
 @pytest.mark.parametrize(
