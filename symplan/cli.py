@@ -387,7 +387,9 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
                    help="cost mode of the re-plans, which count the time since the last upload: lex (default) = "
                         "optimal steady bound, then the smallest worst gap from the last upload on; run = that "
                         "worst gap alone; suffix = the steady bound only")
-    p.add_argument("--trials", type=int, default=None, metavar="N", help="run N seeded trials with failures")
+    p.add_argument("--trials", type=int, default=None, metavar="N",
+                   help="run N seeded trials with failures; report how many are kept, the replans, and the worst "
+                        "and median max time between uploads over the kept trials")
     p.add_argument("--seed", type=int, default=0, help="random seed of the failures (default 0)")
     p.add_argument("--cycles", type=int, default=20, metavar="K",
                    help="drive the prefix and K suffix cycles' worth of moves (default 20)")
@@ -397,6 +399,15 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
     p.add_argument("--snapshots", type=int, default=None, metavar="N",
                    help="snapshots in the figure (default: the uploads of one suffix cycle)")
     p.add_argument("--json", action="store_true", help="print the run (or the trials) as one JSON document")
+    p.epilog = (
+        "Kept, on the finite horizon driven: the monitor found no violation inevitable, the car was never stuck, "
+        "it arrived at an upload after the plan's prefix, and no gap between uploads after the prefix - nor the "
+        "gap still open at the end - is longer than the largest bound promised (the plan's, or a re-plan's "
+        "counting the time since the last upload) plus the delays inside it. The measured max gap includes the "
+        "open gap ('at least', max_gap_open in JSON). Exit codes: one run: 0 kept, 1 not kept (the executed run "
+        "does not satisfy the specification; --json still prints the whole run with status 'violation' and its "
+        "verdict: violation, stuck, no_upload or overdue); --trials N: 0 (the statistics are the result; read "
+        "'kept'); 2 bad input. Every JSON number is exact; times are seconds.")
 
 
 def _run_simulate(args, out: Output) -> int:
@@ -426,7 +437,11 @@ def _run_simulate(args, out: Output) -> int:
     else:
         for line in lines:
             out.write(line)
-    return 0
+    if doc["status"] == "ok":
+        return 0
+    if not args.json:  # exit 1 says it on stderr in one line, as the frame does for "nothing found"
+        print(f"symplan: {doc['message']}", file=sys.stderr)
+    return 1
 
 # ==== end of subcommands ====
 _COMMANDS: list[tuple[str, str, Callable, Callable]] = [

@@ -72,7 +72,15 @@ def test_text_output_names_the_verdict(capsys):
     code, out, _ = run(capsys, "simulate", "--case", "F", "--trials", "6", "--seed", "1", "--cycles", "5",
                        "--fail-left", "0.3", "--fail-straight", "0.3", *FAST)
     assert code == 0
-    assert "6 trials" in out and "kept" in out and "violations" in out
+    assert "6 trials" in out and "kept" in out and "violations" in out and "no upload" in out
+
+
+def test_the_help_defines_kept_and_the_exit_codes(capsys):
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "Kept, on the finite horizon driven" in text and "gap still open at the end" in text
+    assert "1 not kept" in text and "--trials N: 0" in text
 
 
 def test_a_roads_file_with_a_formula(capsys, tmp_path):
@@ -99,6 +107,82 @@ def test_a_given_plan_is_driven_and_its_violation_reported(capsys, tmp_path):
     uses_forbidden_road = any(a.startswith("i4") and b.startswith("i2")
                               for a, b in zip(plan["suffix"], plan["suffix"][1:] + plan["suffix"][:1]))
     assert doc["kept"] is (not uses_forbidden_road)
+    assert code == (1 if uses_forbidden_road else 0)
+
+
+def _plan_file(capsys, tmp_path, case):
+    _, out, _ = run(capsys, "simulate", "--case", case, "--cycles", "1", "--json", *FAST)
+    plan = loads(out)
+    path = tmp_path / f"{case}.json"
+    path.write_text(json.dumps({"prefix": plan["prefix"], "suffix": plan["suffix"]}))
+    return str(path)
+
+
+def test_a_run_that_violates_the_mission_exits_1_with_the_whole_document(capsys, tmp_path):
+    # A's plan never gathers at g1 or g3 and uploads twice in a row: it violates B.
+    plan = _plan_file(capsys, tmp_path, "A")
+    code, out, err = run(capsys, "simulate", "--case", "B", "--plan", plan, "--cycles", "2", "--json")
+    assert code == 1 and err == ""
+    doc = loads(out)
+    assert doc["status"] == "violation" and doc["verdict"] == "violation" and doc["kept"] is False
+    assert doc["message"].startswith("the executed run does not satisfy the specification")
+    assert doc["events"][-1]["violation"] is True and doc["events"][-1]["step"] == doc["violation_step"]
+    code, out, err = run(capsys, "simulate", "--case", "B", "--plan", plan, "--cycles", "2")
+    assert code == 1 and "VIOLATION" in out
+    assert err.count("\n") == 1 and err.startswith("symplan: the executed run does not satisfy the specification")
+
+
+def test_a_stuck_run_and_a_run_without_uploads_exit_1(capsys):
+    # Every lot entry fails: the blind car is told to leave a lot it never entered; the re-planning
+    # car drives on for ever without another upload.
+    code, out, _ = run(capsys, "simulate", "--case", "D", "--fail-enter", "1", "--cycles", "2", "--json", *FAST)
+    doc = loads(out)
+    assert code == 1 and doc["status"] == "violation" and doc["verdict"] == "stuck" and doc["stuck"]
+    code, out, _ = run(capsys, "simulate", "--case", "D", "--fail-enter", "1", "--recover", "replan",
+                       "--cycles", "2", "--json", *FAST)
+    doc = loads(out)
+    assert code == 1 and doc["verdict"] == "no_upload" and doc["replans"] > 0
+    assert doc["max_gap_open"] is True and exact(doc["max_gap_seconds"]) == exact(doc["duration_seconds"])
+
+
+def test_trials_without_uploads_are_not_kept_and_still_exit_0(capsys):
+    code, out, _ = run(capsys, "simulate", "--case", "D", "--fail-enter", "1", "--recover", "replan",
+                       "--trials", "2", *FAST)
+    assert code == 0  # the statistics are the result
+    assert "kept 0," in out and "no upload 2" in out and "worst - s" in out
+    code, out, _ = run(capsys, "simulate", "--case", "D", "--fail-enter", "1", "--recover", "replan",
+                       "--trials", "2", "--json", *FAST)
+    doc = loads(out)
+    assert code == 0 and doc["status"] == "ok" and doc["kept"] == 0 and doc["no_upload"] == 2
+    assert [r["verdict"] for r in doc["rows"]] == ["no_upload", "no_upload"]
+    assert all(r["max_gap_open"] is True for r in doc["rows"]) and doc["worst_max_gap_seconds"] is None
+
+
+def test_every_number_in_the_json_is_exact(capsys):
+    from symplan.cases import load_missions
+    from symplan.sim import Car, FailureModel, prepare, recovery_policy, trial_rng
+    from symplan.systems.roads import load_roads
+
+    argv = ["simulate", "--case", "D", "--cycles", "3", "--fail-left", "0.3", "--recover", "replan",
+            "--overhead", "enter_lot=2.5", "--json", *FAST]
+    code, out, _ = run(capsys, *argv)
+    doc = loads(out)
+    assert code == 0 and doc["failures"] > 0, "seed 0: no failure, the test shows nothing"
+    assert not [k for k in doc if "minutes" in k]
+    # The same run through the library: every time in the document is its exact Fraction.
+    net = load_roads(ROADS)
+    m = load_missions().case("D")
+    sim = prepare(net, m.formula, m.pi)
+    car = Car(net, overheads={"enter_lot": Fraction(5, 2)})
+    policy = recovery_policy("replan", system=sim.system, automaton=sim.automaton, pi=sim.pi, engine="explicit")
+    lib = car.drive(sim.plan(engine="explicit"), sim.pi, monitor=sim.monitor, rng=trial_rng(0, 0), cycles=3,
+                    failures=FailureModel.remark_5_1(turn_left="0.3"), recovery=policy)
+    assert [exact(e["t"]) for e in doc["events"]] == [e.t for e in lib.events]
+    assert exact(doc["duration_seconds"]) == lib.duration and exact(doc["max_gap_seconds"]) == lib.max_gap
+    assert exact(doc["promised_gap_seconds"]) == lib.promised_gap
+    assert exact(doc["cost_m"]) == exact(doc["cost"]) * Fraction(254, 10000)
+    assert exact(doc["speed_m_per_s"]) == Fraction(4225, 100000) and doc["overheads_seconds"] == {"enter_lot": Fraction(5, 2)}
+    assert any(isinstance(e["t"], str) and "/" in e["t"] for e in doc["events"])  # 13² in the speed: no decimal
 
 
 def test_figures_are_written(capsys, tmp_path):

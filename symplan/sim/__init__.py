@@ -15,7 +15,7 @@ import importlib
 from typing import Any
 
 _HOME = {
-    "DEFAULT_CYCLES": "car", "Car": "car", "Event": "car", "Run": "car", "default_speed": "car",
+    "DEFAULT_CYCLES": "car", "VERDICTS": "car", "Car": "car", "Event": "car", "Run": "car", "default_speed": "car",
     "REMARK_5_1": "failures", "FailureModel": "failures", "ScriptedFailures": "failures",
     "failure_outcome": "failures",
     "SimMission": "mission", "prepare": "mission",

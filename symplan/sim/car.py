@@ -9,10 +9,35 @@ seconds), state, the primitive that brought the car there, the propositions true
 
 **Time between uploads.** An upload is an arrival at a state where π holds (a failed lot exit
 that left the car parked is no new arrival). The *steady state* is the run after the plan's
-prefix: the measured ``max_gap`` is the largest time between successive uploads whose first
-upload is at move ``len(prefix)`` or later — the same gaps as the cost C (eq. 2), now in
-seconds. Without failures it equals ``planned_gap``: the plan's cost ÷ speed, plus the fixed
-overheads of the primitives in the longest gap, computed from the plan alone.
+prefix: its closed gaps are the times between successive uploads whose first upload is at move
+``len(prefix)`` or later — the same gaps as the cost C (eq. 2), now in seconds. The run also
+ends inside a gap: the *open gap*, the time from the last upload (from the start if there was
+none) to the end, is a lower bound on a gap the car is living. The measured ``max_gap`` is the
+largest of the closed steady gaps and the open gap; ``max_gap_open`` says it is the open one
+(then it is only "at least"). Without failures it equals ``planned_gap``: the plan's cost ÷
+speed, plus the fixed overheads of the primitives in the longest gap, computed from the plan
+alone (the open gap at the end is part of a planned gap, never longer).
+
+**Promises.** ``planned_gap`` bounds every steady gap of the plan. A re-plan after a failure
+promises ``promise``: the worst gap the car lives on the new plan if nothing else fails,
+counting the time since the last upload and the primitives' overheads (seconds, exact). The
+run's ``promised_gap`` is the largest promise; the *bound* of the run is the larger of
+``planned_gap`` and ``promised_gap``.
+
+**Kept, on a finite horizon.** An infinite mission is not decided by a finite drive. A run is
+``kept`` when nothing on its horizon shows that it misses the mission, that is, when all of these hold:
+
+1. the monitor found no violation inevitable (``violation``);
+2. the car was never stuck (``stuck``);
+3. the car arrived at an upload at least once in the steady state (at a move ≥ 1 and
+   ≥ ``len(prefix)``), so G F π shows progress (``no_upload`` otherwise);
+4. every closed steady gap, and the open gap, is at most the run's bound plus the time the car
+   lost to delays inside that gap. G F π is read as its plan promised it: an upload within the bound.
+   A failure that moves the car is answered by a re-plan, whose promise already counts the
+   time spent. A delay (a failed lot exit: the car stays where it is) is not answered, so the
+   time it costs is excused (``overdue`` otherwise).
+
+``verdict`` names the first of these that fails, or is ``kept``.
 """
 
 from __future__ import annotations
@@ -20,6 +45,7 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import cached_property
 from typing import Any, Mapping
 
 from ..errors import ModelError
@@ -31,10 +57,13 @@ from .monitor import Monitor
 from .primitives import Primitive, PrimitiveTable, Timing
 from .recovery import Blind, Recovery
 
-__all__ = ["DEFAULT_CYCLES", "Event", "Run", "Car", "default_speed"]
+__all__ = ["DEFAULT_CYCLES", "VERDICTS", "Event", "Run", "Car", "default_speed"]
 
 #: Suffix cycles a run drives unless told otherwise.
 DEFAULT_CYCLES = 20
+
+#: A run's verdicts (module docs, "Kept"): kept, or the first condition that fails.
+VERDICTS = ("kept", "violation", "stuck", "no_upload", "overdue")
 
 # A run gives up after this many attempts per planned move (only delay failures repeat).
 _ATTEMPTS_PER_MOVE = 50
@@ -70,8 +99,8 @@ class Event:
     violation: bool = False
 
     def to_json(self) -> dict[str, Any]:
-        """Return the event as ``symplan simulate --json`` writes it (``t`` rounded to the millisecond)."""
-        doc: dict[str, Any] = {"t": round(float(self.t), 3), "step": self.step, "state": self.state,
+        """Return the event as ``symplan simulate --json`` writes it (``t`` exact seconds)."""
+        doc: dict[str, Any] = {"t": self.t, "step": self.step, "state": self.state,
                                "primitive": self.primitive, "props": sorted(self.props), "upload": self.upload}
         if self.failed:
             doc["failed"] = True
@@ -87,16 +116,13 @@ class Event:
 
 @dataclass(frozen=True)
 class Run:
-    """An executed run: the log, its steady-state gaps, and the monitor's verdict.
+    """An executed run: the log, its gaps, the promises made, and the verdict (module docs).
 
     ``steady_from`` is the move where the steady state starts (the plan's prefix length).
     ``violation_step`` is the move at which the monitor found a violation inevitable (None if
-    never); ``stuck`` says why the car could not go on (None if it could). The run is
-    ``kept`` when neither happened within the horizon. ``promised_gap`` (seconds, None without
-    re-plans) is the worst gap the re-plans promised, each counted from the last upload before
-    its failure (the elapsed time included) at the car's speed without overheads: the gaps the
-    car lives after a failure are those, unless another failure comes first. ``planned_gap``
-    stays the original plan's steady bound.
+    never); ``stuck`` says why the car could not go on (None if it could). ``planned_gap`` is
+    the original plan's steady bound and ``promised_gap`` the largest promise of the re-plans
+    (None without re-plans), both seconds.
     """
 
     events: tuple[Event, ...]
@@ -110,51 +136,131 @@ class Run:
     promised_gap: Fraction | None = None
 
     @property
-    def kept(self) -> bool:
-        """Tell whether the mission is still satisfiable at the end of the horizon (no violation, not stuck)."""
-        return self.violation_step is None and self.stuck is None
-
-    @property
     def upload_times(self) -> tuple[Fraction, ...]:
         """Times of every upload (arrival at a π-state), prefix included."""
         return tuple(e.t for e in self.events if e.upload)
 
     @property
     def gaps(self) -> tuple[tuple[Fraction, Fraction], ...]:
-        """``(start, end)`` times of the steady-state gaps between successive uploads."""
+        """``(start, end)`` times of the closed steady-state gaps between successive uploads."""
         times = [e.t for e in self.events if e.upload and e.step >= self.steady_from]
         return tuple(zip(times, times[1:]))
 
     @property
-    def max_gap(self) -> Fraction | None:
-        """The measured maximum time between uploads on the steady state (None: fewer than two uploads)."""
-        gaps = [b - a for a, b in self.gaps]
-        return max(gaps) if gaps else None
+    def open_gap(self) -> Fraction:
+        """Seconds from the last upload (the start if none) to the end: a lower bound on a gap."""
+        return self.duration - max(self.upload_times, default=Fraction(0))
+
+    @property
+    def max_gap(self) -> Fraction:
+        """The measured maximum time between uploads: the closed steady gaps and the open gap."""
+        return max([b - a for a, b in self.gaps] + [self.open_gap])
+
+    @property
+    def max_gap_open(self) -> bool:
+        """Tell whether ``max_gap`` is the open gap (longer than every closed one): then it is a lower bound."""
+        return all(b - a < self.open_gap for a, b in self.gaps)
+
+    @property
+    def bound(self) -> Fraction | None:
+        """The largest upload-to-upload bound promised: the plan's and every re-plan's (seconds)."""
+        promises = [g for g in (self.planned_gap, self.promised_gap) if g is not None]
+        return max(promises) if promises else None
 
     @property
     def duration(self) -> Fraction:
         """The time the run took, seconds."""
         return self.events[-1].t
 
+    def delay_time(self, start: Fraction, end: Fraction) -> Fraction:
+        """Return the seconds lost to delays (failures that left the car in place) within ``(start, end]``."""
+        return sum((b.t - a.t for a, b in zip(self.events, self.events[1:]) if b.delay and start < b.t <= end),
+                   Fraction(0))
+
+    def overdue(self) -> tuple[Fraction, Fraction, bool] | None:
+        """Return the first steady gap longer than ``bound`` plus the delays inside it, or None.
+
+        The gap is ``(start, end, still_open)``: a closed steady gap, or the one open at the end.
+        """
+        bound = self.bound
+        if bound is None:
+            return None
+        last = self.events[0] if self.events[0].upload else None  # the last upload so far
+        delays = Fraction(0)  # seconds lost to delays since then
+        for prev, ev in zip(self.events, self.events[1:]):
+            if ev.delay:
+                delays += ev.t - prev.t
+            if ev.upload:
+                if last is not None and last.step >= self.steady_from and ev.t - last.t > bound + delays:
+                    return last.t, ev.t, False
+                last, delays = ev, Fraction(0)
+        start = Fraction(0) if last is None else last.t
+        if self.duration - start > bound + delays:
+            return start, self.duration, True
+        return None
+
+    @cached_property
+    def verdict(self) -> str:
+        """Return ``kept`` or the first condition of the module docs' "Kept" that fails (``VERDICTS``)."""
+        if self.violation_step is not None:
+            return "violation"
+        if self.stuck is not None:
+            return "stuck"
+        if not any(e.upload and e.step >= max(self.steady_from, 1) for e in self.events):
+            return "no_upload"
+        if self.overdue() is not None:
+            return "overdue"
+        return "kept"
+
+    @property
+    def kept(self) -> bool:
+        """Tell whether nothing on the horizon shows the run missing the mission (module docs, "Kept")."""
+        return self.verdict == "kept"
+
+    def why_not_kept(self) -> str | None:
+        """Return one line saying why the run is not kept, or None if it is."""
+        verdict = self.verdict
+        if verdict == "violation":
+            ev = next(e for e in self.events if e.violation)
+            return (f"the monitor found a violation inevitable at step {self.violation_step} "
+                    f"(state {ev.state}, t = {_secs(ev.t)} s)")
+        if verdict == "stuck":
+            return f"the car is stuck: {self.stuck}"
+        if verdict == "no_upload":
+            return (f"no upload after the plan's prefix in {_secs(self.duration)} s of driving "
+                    f"({_secs(self.open_gap)} s since the last upload)")
+        if verdict == "overdue":
+            a, b, still_open = self.overdue() or (Fraction(0), Fraction(0), False)
+            late = "the car is still without an upload" if still_open else "the car went without an upload"
+            return (f"{late} for {_secs(b - a)} s from t = {_secs(a)} s, more than the {_secs(self.bound)} s "
+                    f"promised (plus {_secs(self.delay_time(a, b))} s of delays)")
+        return None
+
     def to_json(self) -> dict[str, Any]:
-        """Return the run as ``symplan simulate --json`` writes it (gaps exact, in seconds)."""
+        """Return the run as ``symplan simulate --json`` writes it (every number exact, times in seconds)."""
         return {
+            "verdict": self.verdict,
+            "kept": self.kept,
             "planned_gap_seconds": self.planned_gap,
             "max_gap_seconds": self.max_gap,
-            "planned_gap_minutes": None if self.planned_gap is None else round(float(self.planned_gap) / 60, 3),
-            "max_gap_minutes": None if self.max_gap is None else round(float(self.max_gap) / 60, 3),
-            "duration_seconds": round(float(self.duration), 3),
+            "max_gap_open": self.max_gap_open,
+            "open_gap_seconds": self.open_gap,
+            "promised_gap_seconds": self.promised_gap,
+            "bound_seconds": self.bound,
+            "duration_seconds": self.duration,
             "uploads": len(self.upload_times),
             "steady_from_step": self.steady_from,
-            "kept": self.kept,
             "violation_step": self.violation_step,
             "stuck": self.stuck,
             "failures": self.failures,
             "replans": self.replans,
-            "promised_gap_seconds": self.promised_gap,
             "recovery": self.recovery,
             "events": [e.to_json() for e in self.events],
         }
+
+
+def _secs(x: Fraction | None) -> str:
+    return "-" if x is None else f"{float(x):.1f}"
 
 
 class Car:
@@ -172,20 +278,30 @@ class Car:
 
     def planned_gap(self, plan: Plan, pi: Formula) -> Fraction | None:
         """Return the plan's longest steady gap between uploads in seconds, from the plan alone."""
+        return self._worst_gap(plan, pi, from_move=len(plan.prefix))
+
+    def promise(self, plan: Plan, pi: Formula, since_upload: Fraction | None) -> Fraction | None:
+        """Return the worst gap (seconds) the car lives driving ``plan`` forever without failures,
+        ``since_upload`` seconds after its last upload (None: no upload yet, so the time before the
+        first is no gap); prefix gaps included."""
+        return self._worst_gap(plan, pi, from_move=0, lead=since_upload)
+
+    def _worst_gap(self, plan: Plan, pi: Formula, *, from_move: int, lead: Fraction | None = None) -> Fraction | None:
+        """Return the longest gap of ``plan``'s lasso whose first upload is at move ``from_move`` or
+        later (or is the one ``lead`` seconds before the start), with the primitives' overheads."""
         states = plan.prefix + plan.suffix + plan.suffix + plan.suffix[:1]
         prims = self.table.path(states)
         labels = {st.name: st.props for st in self.net.states}
-        start = len(plan.prefix)
         t = Fraction(0)
-        last: tuple[int, Fraction] | None = None
+        last: Fraction | None = None if lead is None else -lead  # the last upload counted from
         gaps = []
         for i, state in enumerate(states):
             if i:
                 t += self.duration(prims[i - 1])
             if evaluate(pi, labels[state]):
-                if last is not None and last[0] >= start:
-                    gaps.append(t - last[1])
-                last = (i, t)
+                if last is not None:
+                    gaps.append(t - last)
+                last = t if i >= from_move else None
         return max(gaps) if gaps else None
 
     def drive(self, plan: Plan, pi: Formula, *, monitor: Monitor | None = None,
@@ -226,6 +342,7 @@ class Car:
         moves = attempts = failed_count = 0
         violation = 0 if tracking is not None and not tracking.alive else None
         stuck = None
+        promised: Fraction | None = None  # the largest promise of the re-plans (seconds)
         while moves < moves_total and violation is None:
             if attempts >= _ATTEMPTS_PER_MOVE * moves_total:
                 stuck = f"gave up after {attempts} attempts (failures keep the car where it is)"
@@ -261,10 +378,12 @@ class Car:
                     violation = moves
             else:
                 replanned = nav.moved(intended, actual, None, elapsed)
+            if replanned and nav.lost is None:
+                promise = self.promise(nav.current, pi, None if last_upload is None else t - last_upload)
+                if promise is not None:
+                    promised = promise if promised is None else max(promised, promise)
             events.append(Event(t, state, actual.kind, labels[state], uploaded, moves,
                                 failed=failed, intended=intended.dst if failed else None,
                                 replanned=replanned, violation=violation is not None))
-        promise = nav.promise
-        promised = None if promise is None else promise * self.timing.metres_per_unit / self.timing.speed
         return Run(tuple(events), self.planned_gap(plan, pi), len(plan.prefix), violation, stuck,
                    nav.replans, failed_count, recovery.name, promised)

@@ -2,6 +2,11 @@
 
 ``cli.py`` parses the arguments and calls ``simulate_command``, which returns the JSON document
 and the text lines; errors are raised as ``symplan.errors`` exceptions (exit codes in ``cli``).
+
+The document's ``status`` is ``ok``, or — for one run that is not kept (``symplan.sim.car``,
+"Kept") — ``violation``, with ``verdict`` naming why and ``message`` saying it in one line; the
+CLI then exits 1. Trials always have status ``ok`` (their statistics are the result). Every
+number is exact (``symplan.numbers.dumps``: integers, decimals, or "p/q"); times are seconds.
 """
 
 from __future__ import annotations
@@ -57,6 +62,15 @@ def number(text: str, what: str) -> Fraction:
 
 def _show(x: Fraction | None, digits: int = 1) -> str:
     return "-" if x is None else f"{float(x):.{digits}f}"
+
+
+def _show_gap(x: Fraction | None, is_open: bool) -> str:
+    """A measured gap for people: "at least" when it is (or rests on) a gap still open at the end."""
+    return f"at least {_show(x)} s (still open)" if is_open and x is not None else f"{_show(x)} s"
+
+
+#: The one line of a single run that is not kept (exit 1).
+NOT_SATISFIED = "the executed run does not satisfy the specification"
 
 
 def _load(req: SimulateRequest) -> tuple[SimMission, str]:
@@ -162,7 +176,7 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
         "engine": plan.engine,
         "cost": plan.cost,
         "unit": unit,
-        "cost_m": round(float(plan.cost * sim.net.metres_per_unit), 4),
+        "cost_m": plan.cost * sim.net.metres_per_unit,
         "speed_m_per_s": speed,
         "overheads_seconds": dict(car.timing.overheads),
         "failure_probabilities": dict(failures.probabilities) if failures else {},
@@ -180,10 +194,12 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
         doc = {**head, **report.to_json()}
         lines += [
             f"{report.trials} trials (seed {req.seed}, {req.cycles} cycles each, recovery {policy.name}): "
-            f"kept {report.kept}, violations {report.violations}, stuck {report.stuck}; "
+            f"kept {report.kept}, violations {report.violations}, stuck {report.stuck}, "
+            f"no upload {report.no_upload}, overdue {report.overdue}; "
             f"failures {report.failures}, replans {report.replans}",
             f"max time between uploads: planned {_show(report.planned_gap)} s; observed over kept trials: "
-            f"worst {_show(report.worst_max_gap)} s, median {_show(report.median_max_gap)} s"
+            f"worst {_show_gap(report.worst_max_gap, report.worst_max_gap_open)}, "
+            f"median {_show_gap(report.median_max_gap, report.median_max_gap_open)}"
             + (f"; worst promised by a re-plan (elapsed time included, cost {req.replan_cost}) "
                f"{_show(report.worst_promised_gap)} s" if report.worst_promised_gap is not None else ""),
         ]
@@ -196,6 +212,9 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
     run = car.drive(plan, sim.pi, monitor=sim.monitor, failures=failures,
                     rng=trial_rng(req.seed, 0) if failures else None, recovery=policy, cycles=req.cycles)
     doc = {**head, **run.to_json()}
+    why = run.why_not_kept()
+    if why is not None:
+        doc = {**doc, "status": "violation", "message": f"{NOT_SATISFIED}: {why}"}
     lines += _run_lines(run, req.cycles)
     if req.figure:
         lines += _figures(req, sim, car, plan, run, name)
@@ -205,15 +224,15 @@ def simulate_command(req: SimulateRequest, progress: Callable[[str], None] = lam
 def _run_lines(run: Run, cycles: int) -> list[str]:
     lines = [
         f"max time between uploads (steady state, {cycles} cycles): planned {_show(run.planned_gap)} s, "
-        f"measured {_show(run.max_gap)} s; {len(run.upload_times)} uploads in {float(run.duration):.0f} s",
+        f"measured {_show_gap(run.max_gap, run.max_gap_open)}; {len(run.upload_times)} uploads "
+        f"in {float(run.duration):.0f} s",
     ]
-    if run.kept:
-        lines.append("monitor: no violation (the mission can still be satisfied at the end of the run)")
-    elif run.violation_step is not None:
-        ev = next(e for e in run.events if e.violation)
-        lines.append(f"monitor: violation inevitable at step {run.violation_step} (state {ev.state}, t {float(ev.t):.1f} s)")
+    why = run.why_not_kept()
+    if why is None:
+        lines.append("kept: no violation, not stuck, every gap within the bound promised "
+                     "(the mission can still be satisfied at the end of the run)")
     else:
-        lines.append(f"stuck: {run.stuck}")
+        lines.append(f"{run.verdict.upper()}: {why}")
     lines.append(f"failures {run.failures}, replans {run.replans} (recovery {run.recovery})"
                  + (f"; worst gap promised by a re-plan {_show(run.promised_gap)} s"
                     if run.promised_gap is not None else ""))

@@ -112,10 +112,6 @@ class Monitor:
         q = self._index(state)
         return any(self._live[q, s] for s in pending)
 
-    def live_count(self) -> int:
-        """Return how many product states are live (of |Q|·|S|)."""
-        return int(self._live.sum())
-
     def start(self, state: str | None = None, pending: frozenset[int] | None = None) -> Tracking:
         """Begin tracking at ``state`` (default q0) with automaton states ``pending`` (default S0)."""
         name = self.system.names[self.system.initial] if state is None else state

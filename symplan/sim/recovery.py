@@ -69,9 +69,10 @@ class Navigator(Protocol):
     """One run's guide: the next primitive from a state, and what to do after each move."""
 
     replans: int
-    #: The worst gap the re-plans promised (network unit), counting the time already elapsed at
-    #: each failure: what the car experiences from there if nothing else fails. None: no re-plan.
-    promise: Fraction | None
+    #: The plan being followed: the original, or the last re-plan (which starts where it was made).
+    current: Plan
+    #: Why the car cannot go on (a re-plan found nothing), or None.
+    lost: str | None
 
     def next(self, state: str) -> Primitive | str:
         """Return the primitive to attempt from ``state``, or why the car is stuck (a message)."""
@@ -111,7 +112,8 @@ class _BlindNavigator:
         self.loop = loop
         self.k = 0
         self.replans = 0
-        self.promise: Fraction | None = None
+        self.current = plan
+        self.lost: str | None = None
 
     def _command(self) -> str:
         k = self.k
@@ -261,12 +263,12 @@ class _ReplanNavigator:
         self.replanner = replanner
         self._follow(plan)
         self.replans = 0
-        self.promise: Fraction | None = None
         self.lost: str | None = None
         #: every re-plan made: (system state, its plan); the plan's cost_run counts the elapsed lead.
         self.history: list[tuple[str, Plan]] = []
 
     def _follow(self, plan: Plan) -> None:
+        self.current = plan
         self.states, self.loop = _route(plan)
         self.k = 0  # index in ``states`` of the state the car is in
 
@@ -296,8 +298,6 @@ class _ReplanNavigator:
             self.lost = f"no plan from {tracking.state!r} although the monitor finds the mission live"
             return True
         self.history.append((tracking.state, found))
-        if found.cost_run is not None:
-            self.promise = found.cost_run if self.promise is None else max(self.promise, found.cost_run)
         self._follow(found)
         return True
 

@@ -3,19 +3,21 @@
 Trial ``k`` of ``run_trials(..., seed=S)`` draws its failures from ``random.Random(f"{S}/{k}")``:
 the same seed gives the same trials, and a trial can be replayed alone.
 
-**Kept, on a finite horizon.** Each trial drives the plan's prefix and ``cycles`` suffix
-cycles' worth of moves. An infinite mission cannot be *satisfied* by a finite drive; a trial
-is **kept** when, at the end of its horizon, the monitor has detected no inevitable violation
-and the car is not stuck — i.e. the driven prefix can still be extended to a run satisfying the
-mission. A safety violation (a forbidden road taken by a failed turn) is never kept, whatever
-the recovery.
+**Kept, on a finite horizon** (``symplan.sim.car``, "Kept"): a trial is kept when no inevitable
+violation was detected, the car was never stuck, it arrived at an upload after the plan's
+prefix, and no steady gap — the one still open at the end included — is longer than the
+largest bound promised (the plan's, or a re-plan's counting the time since the upload) plus
+the delays inside it. Otherwise its verdict is the first of ``violation``, ``stuck``,
+``no_upload``, ``overdue`` that applies; the report counts each. A safety violation (a
+forbidden road taken by a failed turn) is never kept, whatever the recovery.
 
 The worst and median observed max gaps are over the kept trials (a lost trial's gaps are not
-the mission's); trials with fewer than two steady-state uploads have no max gap. Beside them:
-``planned_gap``, the original plan's steady bound (what the car would live without failures),
-and ``worst_promised_gap``, the worst gap a re-plan promised, counted from the last upload
-before its failure (what re-planning could still guarantee; a second failure before the next
-upload can exceed it, which the observed gaps then show).
+the mission's). A trial's max gap includes its open gap at the end, a lower bound; when that
+is its maximum the row says ``max_gap_open``, and the worst (median) is marked open when it
+(a value it depends on) is. Beside them: ``planned_gap``, the original plan's steady bound
+(what the car would live without failures), and ``worst_promised_gap``, the worst gap a
+re-plan promised, counted from the last upload before its failure (what re-planning could
+still guarantee; a second failure before the next upload re-plans again, with a new promise).
 """
 
 from __future__ import annotations
@@ -40,18 +42,23 @@ class TrialRow:
     """One trial's outcome."""
 
     trial: int
-    kept: bool
+    verdict: str
     failures: int
     replans: int
-    max_gap: Fraction | None
+    max_gap: Fraction
+    max_gap_open: bool
     violation_step: int | None
     stuck: str | None
     promised_gap: Fraction | None = None
 
     @classmethod
     def of(cls, k: int, run: Run) -> "TrialRow":
-        return cls(k, run.kept, run.failures, run.replans, run.max_gap, run.violation_step, run.stuck,
-                   run.promised_gap)
+        return cls(k, run.verdict, run.failures, run.replans, run.max_gap, run.max_gap_open, run.violation_step,
+                   run.stuck, run.promised_gap)
+
+    @property
+    def kept(self) -> bool:
+        return self.verdict == "kept"
 
 
 @dataclass(frozen=True)
@@ -72,15 +79,29 @@ class TrialsReport:
     def kept(self) -> int:
         return sum(r.kept for r in self.rows)
 
+    def count(self, verdict: str) -> int:
+        """Return how many trials have ``verdict`` (``symplan.sim.car.VERDICTS``)."""
+        return sum(r.verdict == verdict for r in self.rows)
+
     @property
     def violations(self) -> int:
         """Trials where the monitor found a violation inevitable."""
-        return sum(r.violation_step is not None for r in self.rows)
+        return self.count("violation")
 
     @property
     def stuck(self) -> int:
         """Trials where the car could not carry out its next command."""
-        return sum(r.stuck is not None for r in self.rows)
+        return self.count("stuck")
+
+    @property
+    def no_upload(self) -> int:
+        """Trials without an upload after the plan's prefix."""
+        return self.count("no_upload")
+
+    @property
+    def overdue(self) -> int:
+        """Trials with a gap (closed or still open) longer than every bound promised, delays excused."""
+        return self.count("overdue")
 
     @property
     def replans(self) -> int:
@@ -90,18 +111,32 @@ class TrialsReport:
     def failures(self) -> int:
         return sum(r.failures for r in self.rows)
 
-    def _kept_gaps(self) -> list[Fraction]:
-        return [r.max_gap for r in self.rows if r.kept and r.max_gap is not None]
+    def _kept(self) -> list[TrialRow]:
+        return [r for r in self.rows if r.kept]
 
     @property
     def worst_max_gap(self) -> Fraction | None:
-        gaps = self._kept_gaps()
+        """The largest max gap of a kept trial (None: no trial kept)."""
+        gaps = [r.max_gap for r in self._kept()]
         return max(gaps) if gaps else None
 
     @property
+    def worst_max_gap_open(self) -> bool:
+        """Tell whether ``worst_max_gap`` is only a lower bound (a kept trial with that max gap has it open)."""
+        return any(r.max_gap_open and r.max_gap == self.worst_max_gap for r in self._kept())
+
+    @property
     def median_max_gap(self) -> Fraction | None:
-        gaps = self._kept_gaps()
+        """The median max gap of the kept trials (exact: the mean of the two middle ones for an even count)."""
+        gaps = [r.max_gap for r in self._kept()]
         return statistics.median(gaps) if gaps else None
+
+    @property
+    def median_max_gap_open(self) -> bool:
+        """Tell whether ``median_max_gap`` may be a lower bound: a kept trial whose max gap is open and at most
+        the upper middle value (raising it could raise the median)."""
+        gaps = sorted(r.max_gap for r in self._kept())
+        return bool(gaps) and any(r.max_gap_open and r.max_gap <= gaps[len(gaps) // 2] for r in self._kept())
 
     @property
     def worst_promised_gap(self) -> Fraction | None:
@@ -110,15 +145,14 @@ class TrialsReport:
         return max(gaps) if gaps else None
 
     def to_json(self) -> dict[str, Any]:
-        """Return the report as ``symplan simulate --trials N --json`` writes it (gaps exact, seconds)."""
-        def minutes(x: Fraction | None) -> float | None:
-            return None if x is None else round(float(x) / 60, 3)
-
+        """Return the report as ``symplan simulate --trials N --json`` writes it (every number exact, seconds)."""
         return {
             "trials": self.trials,
             "kept": self.kept,
             "violations": self.violations,
             "stuck": self.stuck,
+            "no_upload": self.no_upload,
+            "overdue": self.overdue,
             "failures": self.failures,
             "replans": self.replans,
             "recovery": self.recovery,
@@ -126,15 +160,14 @@ class TrialsReport:
             "cycles": self.cycles,
             "planned_gap_seconds": self.planned_gap,
             "worst_max_gap_seconds": self.worst_max_gap,
+            "worst_max_gap_open": self.worst_max_gap_open,
             "median_max_gap_seconds": self.median_max_gap,
+            "median_max_gap_open": self.median_max_gap_open,
             "worst_promised_gap_seconds": self.worst_promised_gap,
-            "planned_gap_minutes": minutes(self.planned_gap),
-            "worst_max_gap_minutes": minutes(self.worst_max_gap),
-            "median_max_gap_minutes": minutes(self.median_max_gap),
             "rows": [
-                {"trial": r.trial, "kept": r.kept, "failures": r.failures, "replans": r.replans,
-                 "max_gap_seconds": r.max_gap, "promised_gap_seconds": r.promised_gap,
-                 "violation_step": r.violation_step, "stuck": r.stuck}
+                {"trial": r.trial, "verdict": r.verdict, "kept": r.kept, "failures": r.failures,
+                 "replans": r.replans, "max_gap_seconds": r.max_gap, "max_gap_open": r.max_gap_open,
+                 "promised_gap_seconds": r.promised_gap, "violation_step": r.violation_step, "stuck": r.stuck}
                 for r in self.rows
             ],
         }

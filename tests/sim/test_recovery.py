@@ -57,10 +57,11 @@ def test_with_none_a_failure_loses_the_mission_and_it_is_detected():
     moved_by_failure = [r for r in report.rows if r.failures]
     assert moved_by_failure, f"seed {SEED}: no failure happened"
     assert report.kept < report.trials
-    assert report.violations + report.stuck == report.trials - report.kept
+    assert report.violations + report.stuck + report.no_upload + report.overdue == report.trials - report.kept
     assert report.replans == 0
     for row in report.rows:
-        assert row.kept == (row.violation_step is None and row.stuck is None)
+        if row.violation_step is not None or row.stuck is not None:
+            assert not row.kept
 
 
 def _forbidden_turn(car, plan):
@@ -94,7 +95,7 @@ def test_trials_of_case_f_count_the_forbidden_road_violations():
     failures = FailureModel.remark_5_1(**{kind: "0.25"})
     report = run_trials(car, sim, plan, trials=10, seed=SEED, failures=failures, recovery=_replan(sim), cycles=6)
     assert report.violations > 0, f"seed {SEED}"
-    assert report.kept + report.violations + report.stuck == report.trials
+    assert report.kept + report.violations + report.stuck + report.no_upload + report.overdue == report.trials
     assert report.to_json()["kept"] == report.kept < report.trials
 
 
