@@ -32,18 +32,18 @@ def main() -> None:
         sim = sims[m.case] = prepare(net, m.formula, m.pi)
         plan = sim.plan(engine="symbolic")
         run = car.drive(plan, sim.pi, monitor=sim.monitor, cycles=args.cycles)
-        assert run.max_gap == run.planned_gap and run.kept
+        assert run.max_gap == run.planned_gap and run.kept and not run.max_gap_open
         print(f"| {m.case} | {float(plan.cost):g} | {float(run.planned_gap):.2f} | {float(run.max_gap):.2f} | "
               f"{float(run.max_gap) / 60:.3f} | {float(m.table1.time_min) if m.table1 else '-'} |")
     print()
     print(f"{args.trials} trials, seed {args.seed}, {args.cycles} cycles, Remark 5.1 failure rates")
     print()
-    print("| case | engine | plan cost | recovery | re-plan cost | kept | violations | stuck | failures | replans | "
-          "planned (calls) | worst (s) | median (s) | worst promised (s) | wall (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| case | engine | plan cost | recovery | re-plan cost | kept | violations | stuck | no upload | overdue | "
+          "failures | replans | planned (calls) | worst (s) | median (s) | worst promised (s) | wall (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
-    def s(x):
-        return "-" if x is None else f"{float(x):.1f}"
+    def s(x, is_open=False):
+        return "-" if x is None else f"{'≥ ' if is_open else ''}{float(x):.1f}"
 
     rows = [("suffix", "none", None), ("suffix", "replan", "suffix"), ("suffix", "replan", "run"),
             ("suffix", "replan", "lex"), ("lex", "replan", "lex")]
@@ -60,8 +60,9 @@ def main() -> None:
                 wall = time.perf_counter() - t
                 calls = policy.replanner.calls if rec == "replan" else "-"
                 print(f"| {case} | {engine} | {cost} | {rec} | {replan_cost or '-'} | {rep.kept} | {rep.violations} | "
-                      f"{rep.stuck} | {rep.failures} | {rep.replans} | {calls} | {s(rep.worst_max_gap)} | "
-                      f"{s(rep.median_max_gap)} | {s(rep.worst_promised_gap)} | {wall:.2f} |")
+                      f"{rep.stuck} | {rep.no_upload} | {rep.overdue} | {rep.failures} | {rep.replans} | {calls} | "
+                      f"{s(rep.worst_max_gap, rep.worst_max_gap_open)} | "
+                      f"{s(rep.median_max_gap, rep.median_max_gap_open)} | {s(rep.worst_promised_gap)} | {wall:.2f} |")
     paired(sims, car, args)
 
 
