@@ -22,7 +22,7 @@ sums of products (Minato–Morreale irredundant covers of the label BDDs).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any, Iterable, Sequence
 
 try:
     from dd import cudd as _dd
@@ -32,11 +32,14 @@ except ImportError:  # pragma: no cover - depends on how dd was built
 from ..ltl.syntax import (
     And, Const, Formula, Not, Or, Prop, Xor, Implies, Equiv, TRUE, FALSE, conj, disj, neg,
 )
+from .bddvars import aux, prop_index, prop_of_var
 from .buchi import Buchi
+from .limits import Work
 from .simulation import simulation_classes
 
 __all__ = [
     "Graph", "new_manager", "from_buchi", "to_buchi", "trim", "merge_parallel", "sccs", "scc_info",
+    "can_reach",
     "simulation_reduce", "reduce", "clear_transient_marks", "set_transient_acceptance",
 ]
 
@@ -63,7 +66,10 @@ class Graph:
 
 
 def new_manager(ap: Sequence[str]):
-    """Return a BDD manager with one variable per proposition, in the order given."""
+    """Return a BDD manager with one variable per proposition, in the order given.
+
+    The variables are ``bddvars.prop_var(i)``, never the propositions' own names.
+    """
     # Our BDDs are tiny: a small initial cache makes CUDD start in microseconds, not 30 ms.
     try:
         bdd = _dd.BDD(memory_estimate=2**26, initial_cache_size=2**10)
@@ -72,71 +78,117 @@ def new_manager(ap: Sequence[str]):
     # A fixed variable order keeps guards and numbering the same from run to run.
     bdd.configure(reordering=False)
     if ap:
-        bdd.declare(*ap)
+        bdd.declare(*prop_index(ap).values())
     return bdd
 
 
 # ---------------------------------------------------------------- guards <-> BDDs
 
-def guard_bdd(bdd, f: Formula) -> Bdd:
-    """Return the BDD of the propositional formula ``f``."""
-    if isinstance(f, Const):
-        return bdd.true if f.value else bdd.false
-    if isinstance(f, Prop):
-        return bdd.var(f.name)
-    if isinstance(f, Not):
-        return ~guard_bdd(bdd, f.arg)
-    if isinstance(f, And):
-        u = bdd.true
-        for a in f.args:
-            u &= guard_bdd(bdd, a)
-        return u
-    if isinstance(f, Or):
-        u = bdd.false
-        for a in f.args:
-            u |= guard_bdd(bdd, a)
-        return u
-    left, right = guard_bdd(bdd, f.left), guard_bdd(bdd, f.right)
-    if isinstance(f, Xor):
-        return left ^ right
-    if isinstance(f, Implies):
-        return ~left | right
-    if isinstance(f, Equiv):
-        return ~(left ^ right)
-    raise ValueError(f"not a propositional formula: {type(f).__name__}")
+def guard_bdd(bdd, f: Formula, ap: Sequence[str]) -> Bdd:
+    """Return the BDD of the propositional formula ``f`` over the propositions ``ap``.
+
+    Iterative (children before parents on an explicit stack), so a guard nested deeper than
+    Python's recursion limit still converts.
+    """
+    var = prop_index(ap)
+    done: dict[int, Bdd] = {}  # id(node) -> BDD, for the nodes of this walk (all kept alive by f)
+    stack = [(f, False)]
+    while stack:
+        g, expanded = stack.pop()
+        if id(g) in done:
+            continue
+        if isinstance(g, Const):
+            done[id(g)] = bdd.true if g.value else bdd.false
+            continue
+        if isinstance(g, Prop):
+            done[id(g)] = bdd.var(var[g.name])
+            continue
+        kids = g.children()
+        if not expanded:
+            stack.append((g, True))
+            stack.extend((k, False) for k in kids if id(k) not in done)
+            continue
+        vals = [done[id(k)] for k in kids]
+        if isinstance(g, Not):
+            u = ~vals[0]
+        elif isinstance(g, And):
+            u = bdd.true
+            for v in vals:
+                u &= v
+        elif isinstance(g, Or):
+            u = bdd.false
+            for v in vals:
+                u |= v
+        elif isinstance(g, Xor):
+            u = vals[0] ^ vals[1]
+        elif isinstance(g, Implies):
+            u = ~vals[0] | vals[1]
+        elif isinstance(g, Equiv):
+            u = ~(vals[0] ^ vals[1])
+        else:
+            raise ValueError(f"not a propositional formula: {type(g).__name__}")
+        done[id(g)] = u
+    return done[id(f)]
 
 
-def isop(bdd, lower: Bdd, upper: Bdd, memo: dict) -> tuple[list[tuple[tuple[str, bool], ...]], Bdd]:
-    """Return an irredundant cover (cubes of (variable, sign)) of some f, lower ≤ f ≤ upper."""
-    if lower == bdd.false:
-        return [], bdd.false
-    if upper == bdd.true:
-        return [()], bdd.true
-    key = (lower, upper)
-    hit = memo.get(key)
-    if hit is not None:
-        return hit
-    tops = [u.var for u in (lower, upper) if u.var is not None]
-    x = min(tops, key=bdd.level_of_var)
-    l0, l1 = bdd.let({x: False}, lower), bdd.let({x: True}, lower)
-    u0, u1 = bdd.let({x: False}, upper), bdd.let({x: True}, upper)
-    c0, f0 = isop(bdd, l0 & ~u1, u0, memo)
-    c1, f1 = isop(bdd, l1 & ~u0, u1, memo)
-    cs, fs = isop(bdd, (l0 & ~f0) | (l1 & ~f1), u0 & u1, memo)
-    v = bdd.var(x)
-    cover = [((x, False), *c) for c in c0] + [((x, True), *c) for c in c1] + cs
-    result = (cover, (~v & f0) | (v & f1) | fs)
-    memo[key] = result
-    return result
+Cube = tuple[tuple[str, bool], ...]  # (BDD variable, sign) pairs
 
 
-def bdd_guard(bdd, u: Bdd, memo: dict | None = None) -> Formula:
-    """Return ``u`` as a small sum of products."""
+def isop(bdd, lower: Bdd, upper: Bdd, memo: dict) -> tuple[list[Cube], Bdd]:
+    """Return an irredundant cover (cubes of (variable, sign)) of some f, lower ≤ f ≤ upper.
+
+    Minato–Morreale's recursion, run on an explicit stack: it goes one level per variable,
+    and a guard may have more variables than Python has stack frames.
+    """
+    results: list[tuple[list[Cube], Bdd]] = []
+    stack: list[tuple] = [("call", lower, upper)]
+    while stack:
+        item = stack.pop()
+        if item[0] == "call":
+            _, lo, up = item
+            if lo == bdd.false:
+                results.append(([], bdd.false))
+                continue
+            if up == bdd.true:
+                results.append(([()], bdd.true))
+                continue
+            hit = memo.get((lo, up))
+            if hit is not None:
+                results.append(hit)
+                continue
+            tops = [u.var for u in (lo, up) if u.var is not None]
+            x = min(tops, key=bdd.level_of_var)
+            l0, l1 = bdd.let({x: False}, lo), bdd.let({x: True}, lo)
+            u0, u1 = bdd.let({x: False}, up), bdd.let({x: True}, up)
+            frame = (lo, up, x, l0, l1, u0, u1)
+            stack.append(("halves", frame))
+            stack.append(("call", l1 & ~u0, u1))
+            stack.append(("call", l0 & ~u1, u0))  # runs first
+        elif item[0] == "halves":
+            frame = item[1]
+            _, _, _, l0, l1, u0, u1 = frame
+            c1, f1 = results.pop()
+            c0, f0 = results.pop()
+            stack.append(("join", frame, c0, f0, c1, f1))
+            stack.append(("call", (l0 & ~f0) | (l1 & ~f1), u0 & u1))
+        else:
+            _, (lo, up, x, *_), c0, f0, c1, f1 = item
+            cs, fs = results.pop()
+            v = bdd.var(x)
+            cover = [((x, False), *c) for c in c0] + [((x, True), *c) for c in c1] + cs
+            result = (cover, (~v & f0) | (v & f1) | fs)
+            memo[(lo, up)] = result
+            results.append(result)
+    return results.pop()
+
+
+def bdd_guard(bdd, u: Bdd, ap: Sequence[str], memo: dict | None = None) -> Formula:
+    """Return ``u``, a BDD over the propositions ``ap``, as a small sum of products."""
     cover, _ = isop(bdd, u, u, {} if memo is None else memo)
     terms = []
     for cube in cover:
-        lits = sorted(cube)
-        terms.append(conj(*(Prop(v) if s else neg(Prop(v)) for v, s in lits)) if lits else TRUE)
+        lits = sorted((prop_of_var(ap, v), s) for v, s in cube)
+        terms.append(conj(*(Prop(p) if s else neg(Prop(p)) for p, s in lits)) if lits else TRUE)
     return disj(*terms) if terms else FALSE
 
 
@@ -146,7 +198,7 @@ def from_buchi(b: Buchi, bdd=None) -> Graph:
     """Return the working form of ``b`` (state-based acceptance)."""
     ap = tuple(sorted(b.ap))
     bdd = bdd or new_manager(ap)
-    edges = tuple((s, guard_bdd(bdd, g), 0, d) for s, g, d in b.edges)
+    edges = tuple((s, guard_bdd(bdd, g, ap), 0, d) for s, g, d in b.edges)
     return merge_parallel(Graph(bdd, ap, b.num_states, tuple(sorted(b.initial)), edges, 0, b.accepting))
 
 
@@ -172,7 +224,7 @@ def to_buchi(g: Graph) -> Buchi:
     edges = []
     for s in queue:
         for d, label in sorted(out[s], key=lambda e: order[e[0]]):
-            edges.append((order[s], bdd_guard(g.bdd, label, memo), order[d]))
+            edges.append((order[s], bdd_guard(g.bdd, label, g.ap, memo), order[d]))
     return Buchi(
         names=tuple(f"q{i}" for i in range(len(order))),
         initial=frozenset(order[s] for s in g.initial),
@@ -278,21 +330,29 @@ def restrict(g: Graph, keep: Sequence[int]) -> Graph:
     )
 
 
-def trim(g: Graph) -> Graph:
-    """Drop the states that no initial state reaches or that reach no accepting cycle."""
-    comp, good = scc_info(g)
-    pred: list[list[int]] = [[] for _ in range(g.num_states)]
-    succ: list[list[int]] = [[] for _ in range(g.num_states)]
-    for s, _, _, d in g.edges:
-        pred[d].append(s)
-        succ[s].append(d)
-    alive = {s for s in range(g.num_states) if good[comp[s]]}
+def can_reach(succ: Sequence[Sequence[int]], targets: Iterable[int]) -> set[int]:
+    """Return the states (of the graph ``succ``) from which some state of ``targets`` is reachable."""
+    pred: list[list[int]] = [[] for _ in succ]
+    for s, ds in enumerate(succ):
+        for d in ds:
+            pred[d].append(s)
+    alive = set(targets)
     stack = list(alive)
     while stack:
         for p in pred[stack.pop()]:
             if p not in alive:
                 alive.add(p)
                 stack.append(p)
+    return alive
+
+
+def trim(g: Graph) -> Graph:
+    """Drop the states that no initial state reaches or that reach no accepting cycle."""
+    comp, good = scc_info(g)
+    succ: list[list[int]] = [[] for _ in range(g.num_states)]
+    for s, _, _, d in g.edges:
+        succ[s].append(d)
+    alive = can_reach(succ, (s for s in range(g.num_states) if good[comp[s]]))
     reach = [s for s in dict.fromkeys(g.initial) if s in alive]
     seen = set(reach)
     k = 0
@@ -328,10 +388,16 @@ def quotient(g: Graph, cls: Sequence[int]) -> Graph:
     ))
 
 
-def direct_reduce(g: Graph) -> Graph:
-    """Quotient by direct-simulation equivalence, then prune edges and initial states it dominates."""
+def direct_reduce(g: Graph, work: Work | None = None) -> Graph:
+    """Quotient by direct-simulation equivalence, then prune edges and initial states it dominates.
+
+    An edge loses the letters that an edge to a state simulating its target reads with at
+    least its marks. Only edges whose label meets a rival's are compared pairwise (a state
+    of GF p1 & … & GF pn has 2^n disjoint edges); each comparison is a step of ``work``.
+    """
     bdd = g.bdd
-    cls, above = simulation_classes(bdd, g.num_states, g.edges, g.num_marks, _acceptance_sig(g, "_acc"))
+    sig = _acceptance_sig(g, aux("acc"))
+    cls, above = simulation_classes(bdd, g.num_states, g.edges, g.num_marks, sig, work)
     q = quotient(g, cls)
     # Classes are now states; above[c] lists the states simulating c.
     out: list[list[tuple[Bdd, int, int]]] = [[] for _ in range(q.num_states)]
@@ -339,31 +405,56 @@ def direct_reduce(g: Graph) -> Graph:
         out[s].append((lb, m, d))
     edges = []
     for s in range(q.num_states):
+        by_dest: dict[int, list[tuple[Bdd, int]]] = {}
+        once: dict[int, Bdd] = {}  # letters some edge to d reads
+        twice: dict[int, Bdd] = {}  # letters two edges to d read
         for lb, m, d in out[s]:
-            better = bdd.false
-            for lb2, m2, d2 in out[s]:
-                if (d2, m2) != (d, m) and d2 in above[d] and m & ~m2 == 0:
-                    better |= lb2
-            lb = lb & ~better
+            by_dest.setdefault(d, []).append((lb, m))
+            if d in once:
+                twice[d] |= once[d] & lb
+                once[d] |= lb
+            else:
+                once[d], twice[d] = lb, bdd.false
+        rivals: dict[int, Bdd] = {}  # letters of the edges that may prune an edge to d
+        steps = len(out[s])
+        for lb, m, d in out[s]:
+            if d not in rivals:
+                r = twice[d]
+                for d2 in above[d] & by_dest.keys():
+                    if d2 != d:
+                        r |= once[d2]
+                        steps += 1
+                rivals[d] = r
+            if lb & rivals[d] != bdd.false:
+                better = bdd.false
+                for d2 in sorted(above[d] & by_dest.keys()):
+                    for lb2, m2 in by_dest[d2]:
+                        steps += 1
+                        if (d2, m2) != (d, m) and m & ~m2 == 0:
+                            better |= lb2
+                lb = lb & ~better
             if lb != bdd.false:
                 edges.append((s, lb, m, d))
+        if work is not None:
+            work.spend(steps)
     init = list(q.initial)
     init = [i for i in init if not any(j != i and j in above[i] for j in init)]
     return replace(q, edges=tuple(edges), initial=tuple(init))
 
 
-def reverse_reduce(g: Graph) -> Graph:
+def reverse_reduce(g: Graph, work: Work | None = None) -> Graph:
     """Quotient by reverse-simulation equivalence (same initial status, same acceptance)."""
     bdd = g.bdd
-    if "_init" not in bdd.vars:
-        bdd.declare("_init")
-    init_flag = bdd.var("_init")
-    # The initial states get an edge from a virtual source, state n, on the letter _init.
+    init_var = aux("init")  # never a proposition's variable (bddvars)
+    if init_var not in bdd.vars:
+        bdd.declare(init_var)
+    init_flag = bdd.var(init_var)
+    # The initial states get an edge from a virtual source, state n, on the letter init_var.
     n = g.num_states
     edges = [(d, lb & ~init_flag, m, s) for s, lb, m, d in g.edges]
     edges += [(i, init_flag, (1 << g.num_marks) - 1, n) for i in g.initial]
-    sig = _acceptance_sig(g, "_acc") + [bdd.false]
-    cls, _ = simulation_classes(bdd, n + 1, edges, g.num_marks, sig)
+    sig = _acceptance_sig(g, aux("acc")) + [bdd.false]
+    cls, _ = simulation_classes(bdd, n + 1, edges, g.num_marks, sig, work)
     cls = cls[:n]
     renumber = {c: i for i, c in enumerate(dict.fromkeys(cls))}
     return quotient(g, [renumber[c] for c in cls])
@@ -390,7 +481,7 @@ def set_transient_acceptance(g: Graph, accepting: bool) -> Graph:
     return merge_parallel(replace(g, edges=edges))
 
 
-def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True) -> Graph:
+def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True, work: Work | None = None) -> Graph:
     """Alternate direct (and, if ``reverse``, reverse) simulation reductions and trimming until
     nothing changes. Each round simulates with the transient states (or edges) non-accepting;
     on a state-based ``g`` that has transient states it then runs once more with them
@@ -400,19 +491,22 @@ def simulation_reduce(g: Graph, rounds: int = 4, reverse: bool = True) -> Graph:
     into a state would be pruned in favour of a state that reaches it by a transient edge,
     and those shortcuts are what the degeneralization needs to stay small
     (``!((G(p1 | GF p0) & G(p2 | GF !p0)) | G p1 | G p2)``: 8 states instead of 6).
+
+    The simulations and edge pruning spend ``work`` (limits.Work), when given, and raise
+    ResourceLimit when it runs out.
     """
     g = trim(merge_parallel(g))
     for _ in range(rounds):
         before = (g.num_states, len(g.edges))
-        g = trim(direct_reduce(set_transient_acceptance(g, False)))
+        g = trim(direct_reduce(set_transient_acceptance(g, False), work))
         if reverse:
-            g = trim(reverse_reduce(g))
+            g = trim(reverse_reduce(g, work))
         if g.accepting is not None:
             lifted = set_transient_acceptance(g, True)
             if lifted is not g:  # there are transient states
-                g = trim(direct_reduce(lifted))
+                g = trim(direct_reduce(lifted, work))
                 if reverse:
-                    g = trim(reverse_reduce(g))
+                    g = trim(reverse_reduce(g, work))
                 g = set_transient_acceptance(g, False)
         if (g.num_states, len(g.edges)) == before:
             break

@@ -12,13 +12,17 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
+from .bddvars import aux
+from .limits import Work
+
 __all__ = ["simulation_classes"]
 
 Bdd = Any  # a dd Function
 
 
 def _vars(bdd, prefix: str, count: int) -> list[Bdd]:
-    names = [f"{prefix}{i}" for i in range(count)]
+    # Auxiliary names (bddvars.aux) can never be a proposition's variable.
+    names = [aux(f"{prefix}{i}") for i in range(count)]
     missing = [v for v in names if v not in bdd.vars]
     if missing:
         bdd.declare(*missing)
@@ -31,6 +35,7 @@ def simulation_classes(
     edges: Sequence[tuple[int, Bdd, int, int]],
     num_marks: int,
     state_sig: Sequence[Bdd],
+    work: Work | None = None,
 ) -> tuple[list[int], list[set[int]]]:
     """Return ``(cls, above)``: the class of each state and, per class, the classes that simulate it.
 
@@ -38,9 +43,29 @@ def simulation_classes(
     marks; q may simulate p only where ``state_sig[p] ⇒ state_sig[q]`` (acceptance, initial
     flags) — those BDDs must not use the labels' variables. Edges whose source has
     ``state_sig`` false are ignored. Two states get the same class exactly when they simulate
-    each other; ``above[c]`` contains ``c``.
+    each other; ``above[c]`` contains ``c``. Each round spends a step of ``work`` (when
+    given) per edge and per pair of classes compared.
     """
-    mark_vars = _vars(bdd, "_m", num_marks)
+    if num_states == 1:  # nothing to compare: the one state simulates itself
+        return [0], [{0}]
+    mark_vars = _vars(bdd, "m", num_marks)
+    # A signature relates an edge's marks to its label: for GF p1 & … & GF pn the marks must
+    # sit beside the labels, for p0 U (p1 U … U p19) above them, else a signature takes
+    # millions of nodes. So CUDD's sifting may reorder while signatures are built; the order
+    # is put back afterwards, so guards (and everything else) do not depend on it.
+    saved = sorted(bdd.vars, key=bdd.level_of_var)
+    bdd.configure(reordering=True)
+    try:
+        return _classes(bdd, num_states, edges, num_marks, state_sig, work, mark_vars)
+    finally:
+        bdd.configure(reordering=False)
+        new = sorted(set(bdd.vars) - set(saved), key=bdd.level_of_var)  # class variables
+        bdd.reorder({v: i for i, v in enumerate(saved + new)})
+
+
+def _classes(bdd, num_states, edges, num_marks, state_sig, work, mark_vars):
+    if work is not None:
+        work.spend(len(edges) * (num_marks + 1))
     out: list[list[tuple[Bdd, int, int]]] = [[] for _ in range(num_states)]
     for src, label, marks, dst in edges:
         m = bdd.true
@@ -51,7 +76,7 @@ def simulation_classes(
 
     cls, above = _partition(bdd, list(state_sig))
     while True:
-        class_vars = _vars(bdd, "_c", len(above))
+        class_vars = _vars(bdd, "c", len(above))
         image = []
         for c in range(len(above)):
             r = bdd.true
@@ -64,13 +89,15 @@ def simulation_classes(
             for term, dst in out[p]:
                 s |= term & image[cls[dst]]
             sig.append(state_sig[p] & s)
-        new_cls, new_above = _partition(bdd, sig, cls, above)
+        new_cls, new_above = _partition(bdd, sig, cls, above, work)
+        if work is not None:
+            work.spend(len(edges))
         if new_cls == cls and new_above == above:
             return cls, above
         cls, above = new_cls, new_above
 
 
-def _partition(bdd, sig, old_cls=None, old_above=None):
+def _partition(bdd, sig, old_cls=None, old_above=None, work=None):
     ids: dict[Bdd, int] = {}
     cls = []
     reps = []
@@ -80,13 +107,23 @@ def _partition(bdd, sig, old_cls=None, old_above=None):
             c = ids[s] = len(reps)
             reps.append(p)
         cls.append(c)
+    # The relation only shrinks: q can simulate p now only if q's old class simulated p's.
+    # Comparing just those pairs keeps a round near-linear when the relation is sparse.
+    by_old: dict[int, list[int]] = {}
+    if old_cls is not None:
+        for j, q in enumerate(reps):
+            by_old.setdefault(old_cls[q], []).append(j)
     above: list[set[int]] = []
     for i, p in enumerate(reps):
+        if old_cls is None:
+            candidates = range(len(reps))
+        else:
+            candidates = [j for c in old_above[old_cls[p]] for j in by_old.get(c, ())]
+        if work is not None:
+            work.spend(len(candidates))
         row = set()
-        for j, q in enumerate(reps):
-            if old_cls is not None and old_cls[q] not in old_above[old_cls[p]]:
-                continue  # the relation only shrinks
-            if i == j or (sig[p] & ~sig[q]) == bdd.false:
+        for j in candidates:
+            if i == j or (sig[p] & ~sig[reps[j]]) == bdd.false:
                 row.add(j)
         above.append(row)
     return cls, above

@@ -12,11 +12,11 @@ from symplan.automata.reduce import (
 )
 from symplan.ltl.normal import nnf
 from symplan.ltl.parse import parse
-from symplan.ltl.syntax import TRUE, Not, Prop, props
+from symplan.ltl.syntax import TRUE, Not, Prop, conj, props
 from symplan.ltl.translate.alternating import build_alternating
 from symplan.ltl.translate.degeneralize import degeneralize
 from symplan.ltl.translate.generalized import build_generalized
-from tests.ltl.ltl_random import random_formula, random_lasso
+from tests.ltl.ltl_random import random_formula, random_lasso, random_names
 
 a, b = Prop("a"), Prop("b")
 
@@ -51,6 +51,41 @@ def test_reductions_keep_the_language(seed):
             want = before.accepts_lasso(prefix, cycle)
             assert after.accepts_lasso(prefix, cycle) == want, f"seed {seed}: {f} {prefix} {cycle}"
             assert again.accepts_lasso(prefix, cycle) == want, f"seed {seed}: reduce({f})"
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_reductions_keep_the_language_of_odd_names(seed):
+    # Propositions named like the reductions' own BDD variables (_acc, _init, _c0, _m1) or
+    # needing quotes go through from_buchi / reduce / to_buchi unchanged in meaning.
+    rng = random.Random(3000 + seed)
+    for _ in range(25):
+        names = random_names(rng)
+        f = random_formula(rng, names, rng.randint(1, 4))
+        before = raw_buchi(unreduced(f))
+        again = reduce(before)
+        for _ in range(25):
+            prefix, cycle = random_lasso(rng, names)
+            assert again.accepts_lasso(prefix, cycle) == before.accepts_lasso(prefix, cycle), (
+                f"seed {seed}: reduce({f}) on {prefix} {cycle}"
+            )
+
+
+def test_reduce_keeps_a_proposition_named_like_the_acceptance_flag():
+    acc, init = Prop("_acc"), Prop("_init")
+    # q0 loops anywhere; q1 (accepting) loops on _acc and is entered on _init.
+    bu = Buchi(("q0", "q1"), {0}, {1}, ((0, TRUE, 0), (0, init, 1), (1, acc, 1)), ap={"_acc", "_init"})
+    r = reduce(bu)
+    assert r.accepts_lasso([frozenset({"_init"})], [frozenset({"_acc"})])
+    assert not r.accepts_lasso([frozenset({"_init"})], [frozenset({"_acc"}), frozenset()])
+    assert not r.accepts_lasso([], [frozenset({"_acc"})])
+
+
+def test_guard_with_thousands_of_variables_converts():
+    # One cube over 1500 propositions: the cover recursion is one level per variable.
+    names = [f"v{i}" for i in range(1500)]
+    guard = conj(*(Prop(n) for n in names))
+    r = reduce(Buchi(("q0",), {0}, {0}, ((0, guard, 0),), ap=set(names)))
+    assert r.num_states == 1 and set(r.edges[0][1].args) == set(guard.args)
 
 
 def test_duplicate_states_merge_and_dead_states_go():

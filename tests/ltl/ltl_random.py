@@ -45,3 +45,13 @@ def random_lasso(rng: random.Random, names: tuple[str, ...], max_prefix: int = 3
     prefix = [letter() for _ in range(rng.randint(0, max_prefix))]
     cycle = [letter() for _ in range(rng.randint(1, max_cycle))]
     return prefix, cycle
+
+
+# Legal proposition names that look like the translator's internal BDD variables (auxiliaries
+# _acc, _init, _m<k>, _c<k>; propositions become p<i>), or need quoting ("a b", "x'", "G").
+ODD_NAMES = ("_acc", "_init", "_c0", "_m1", "a b", "x'", "p0", "p1", "G")
+
+
+def random_names(rng: random.Random, pool: tuple[str, ...] = ODD_NAMES) -> tuple[str, ...]:
+    """Return 2–4 distinct names from ``pool``, in a random order."""
+    return tuple(rng.sample(pool, rng.randint(2, 4)))

@@ -13,7 +13,7 @@ from symplan.ltl.parse import parse
 from symplan.ltl.syntax import Formula, Not, props
 from symplan.ltl.translate import translate
 
-from ltl_random import random_formula, random_lasso
+from ltl_random import random_formula, random_lasso, random_names
 
 # The paper's missions A–G (§5.2, formula (1) form, π = u1 ∨ u2): encodings/missions.toml is
 # their one source.
@@ -40,6 +40,37 @@ def test_random_formulas_accept_exactly_their_lassos(seed):
         names = ("a", "b", "c", "d")[: rng.randint(2, 4)]
         f = random_formula(rng, names, rng.randint(1, 4))
         check_language(f, names, rng, 25, seed)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_odd_proposition_names_accept_exactly_their_lassos(seed):
+    # Names like the BDD variables the reductions use internally (_acc, _init, _m1, _c0) or
+    # needing quotes ("a b", "x'", "G") must mean nothing but themselves.
+    rng = random.Random(2000 + seed)
+    for _ in range(40):
+        names = random_names(rng)
+        f = random_formula(rng, names, rng.randint(1, 4))
+        check_language(f, list(names), rng, 25, seed)
+
+
+@pytest.mark.parametrize("text, names", [
+    ("F G _acc", ["_acc", "u"]),
+    ("F G _acc | G F (a & X _acc)", ["_acc", "a"]),
+    ("GF _c0 & GF a & G(a -> X(!a U _c0))", ["_c0", "a"]),
+    ("GF _m0 & GF _m1 & G(_m0 -> X(!_m0 U _init))", ["_m0", "_m1", "_init"]),
+    ('G F "a b" & F G !"x\'" & G("p0" -> X "p1")', ["a b", "x'", "p0", "p1"]),
+])
+def test_reviewers_colliding_names(text, names):
+    f = parse(text)
+    rng = random.Random(len(text))
+    check_language(f, names, rng, 400, f"fixed {text!r}")
+
+
+def test_a_proposition_named_acc_is_recurrent():
+    # The planner's repro: one state labelled {_acc, u} with a self-loop satisfies F G _acc.
+    b = translate("F G _acc")
+    assert b.accepts_lasso([], [frozenset({"_acc", "u"})])
+    assert not b.accepts_lasso([], [frozenset({"_acc"}), frozenset()])
 
 
 def _letters_of(guard, names):
@@ -193,3 +224,59 @@ def test_without_simplification_the_language_is_the_same():
         for _ in range(20):
             prefix, cycle = random_lasso(rng, names)
             assert plain.accepts_lasso(prefix, cycle) == simple.accepts_lasso(prefix, cycle), f"seed 77: {f}"
+
+
+def test_deeply_nested_next_translates():
+    # 350 nested X passes the parser's depth limit; the alternating automaton is built
+    # without recursion through temporal operators.
+    b = translate(parse("X " * 350 + "a"))
+    word = [frozenset()] * 350
+    assert b.accepts_lasso(word + [frozenset({"a"})], [frozenset()])
+    assert not b.accepts_lasso(word + [frozenset()], [frozenset({"a"})])
+
+
+def test_wide_conjunction_translates():
+    # One guard over 1500 propositions: writing it back is one cover level per variable.
+    names = [f"p{i}" for i in range(1500)]
+    b = translate(parse(" & ".join(names)))
+    assert b.accepts_lasso([], [frozenset(names)])
+    assert not b.accepts_lasso([], [frozenset(names[1:])])
+
+
+def test_formula_deeper_than_python_recursion_is_a_resource_limit():
+    from symplan.ltl.syntax import Globally, Next, Or, Prop
+
+    f = Prop("a")
+    for _ in range(5000):  # built in code, past what the parser accepts
+        f = Globally(Or((f, Next(Prop("b")))))
+    try:
+        translate(f)
+    except ResourceLimit as e:
+        assert "nested too deeply" in str(e)
+
+
+def test_transition_limit_is_named_apart_from_the_state_limit():
+    # GF p1 & … & GF p8: one state with 256 edges, over 20 × 10.
+    with pytest.raises(ResourceLimit) as info:
+        translate(" & ".join(f"GF p{i}" for i in range(1, 9)), max_states=10)
+    message = str(info.value)
+    assert "over 200 transitions" in message and "transition limit" in message
+    assert "exceeds 10 states" not in message and "--max-states" in message and "\n" not in message
+
+
+def test_work_limit_stops_with_its_own_message(monkeypatch):
+    from symplan.automata import limits
+
+    monkeypatch.setattr(limits, "MIN_WORK_STATES", 1)  # a budget of 400 × 70 steps
+    with pytest.raises(ResourceLimit) as info:
+        translate("X " * 60 + "a", max_states=70)  # 62 states, but simulation needs 60 rounds
+    message = str(info.value)
+    assert "work limit" in message and "raise --max-states (now 70)" in message and "\n" not in message
+
+
+def test_many_acceptance_marks_are_not_exponential():
+    # p0 U p1 U … U p19 has 19 marks: degeneralization used to tabulate 2^19 mark sets per
+    # candidate order (minutes); a signature 11 million BDD nodes.
+    b = translate(" U ".join(f"p{i}" for i in range(20)))
+    assert b.num_states == 20
+    assert b.accepts_lasso([frozenset({"p0"})] * 3 + [frozenset({"p19"})], [frozenset()])

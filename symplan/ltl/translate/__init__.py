@@ -15,6 +15,8 @@ initial states, q0 initial.
 from __future__ import annotations
 
 from ...automata.buchi import Buchi
+from ...automata.limits import Work
+from ...errors import ResourceLimit
 from ...automata.reduce import Graph, clear_transient_marks, new_manager, simulation_reduce, to_buchi, trim
 from ..normal import nnf, simplify as simplify_ltl
 from ..syntax import And, Finally, Formula, Globally, Next, Or, conj, disj, props
@@ -40,16 +42,17 @@ def split_globally(f: Formula) -> Formula:
             return conj(*(split_globally(Globally(a)) for a in arg.args))
         if isinstance(arg, Next):
             return split_globally(Next(Globally(arg.arg)))
-        return Globally(arg)
+        return f if arg is f.arg else Globally(arg)
     if isinstance(f, Next):
         arg = split_globally(f.arg)
         if isinstance(arg, Globally) and isinstance(arg.arg, Finally):
             return arg
         if isinstance(arg, And) and all(_is_recurrence(a) for a in arg.args):
             return arg
-        return Next(arg)
+        return f if arg is f.arg else Next(arg)
     new = tuple(split_globally(k) for k in kids)
-    if new == kids:
+    # Identity, not ==: equal but distinct deep formulas compare by deep recursion.
+    if all(a is b for a, b in zip(new, kids)):
         return f
     if isinstance(f, And):
         return conj(*new)
@@ -67,13 +70,28 @@ def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool 
 
     ``formula`` is a Formula or text (parsed with ``symplan.ltl.parse.parse``). Every
     intermediate automaton (alternating, generalized, Büchi) is limited to ``max_states``
-    states; beyond, ``ResourceLimit`` is raised before memory runs out. ``simplify`` applies
+    states, 20 × ``max_states`` transitions and 400 × max(``max_states``, 5000) steps of reduction work
+    (``automata.limits``); beyond, ``ResourceLimit`` is raised before memory or patience runs
+    out. ``simplify`` applies
     the sound LTL rewrites of ``symplan.ltl.normal`` first.
     """
     if isinstance(formula, str):
         from ..parse import parse
 
         formula = parse(formula)
+    try:
+        return _translate(formula, max_states, simplify)
+    except RecursionError:
+        # The automaton stages walk formulas and guards iteratively; what is left recursive
+        # (the rewrites, nested ∧/∨ in one transition) is bounded by the parser's depth limit,
+        # but a Formula built in code can be deeper.
+        raise ResourceLimit(
+            "the formula is nested too deeply for the translator (Python's recursion limit); "
+            "split it or flatten nested ∧/∨"
+        ) from None
+
+
+def _translate(formula: Formula, max_states: int, simplify: bool) -> Buchi:
     ap = tuple(sorted(props(formula)))
     f = nnf(formula)
     if simplify:
@@ -83,7 +101,8 @@ def translate(formula: Formula | str, *, max_states: int = 5000, simplify: bool 
     vwaa = build_alternating(f, ap, bdd, max_states)
     gba = build_generalized(vwaa, max_states)
     g = Graph(bdd, ap, len(gba.states), gba.initial, gba.edges, gba.num_marks, None)
+    work = Work(max_states)
     # Reverse simulation pays on the Büchi automaton, hardly on the generalized one.
-    g = simulation_reduce(clear_transient_marks(trim(g)), reverse=False)
-    g = degeneralize_best(g, max_states, simulation_reduce)
+    g = simulation_reduce(clear_transient_marks(trim(g)), reverse=False, work=work)
+    g = degeneralize_best(g, max_states, lambda h: simulation_reduce(h, work=work), work=work)
     return to_buchi(g)

@@ -23,7 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ...errors import ResourceLimit
+from ...automata.bddvars import prop_index
+from ...automata.limits import too_many_states  # re-exported: the translator's stages raise it
 from ..syntax import (
     And, Const, Finally, Formula, Globally, Next, Not, Or, Prop, Release, StrongRelease, Until,
     WeakUntil,
@@ -36,11 +37,6 @@ __all__ = [
 
 Transition = tuple[Any, int]  # (label BDD, mask of successor states)
 StateTransition = tuple[Any, int, bool]  # (label, successors, good for the state's acceptance)
-
-
-def too_many_states(limit: int, why: str = "") -> ResourceLimit:
-    """Return the error for an automaton that outgrows ``limit`` states."""
-    return ResourceLimit(f"the automaton of this formula exceeds {limit} states (--max-states){why}")
 
 
 @dataclass(frozen=True)
@@ -111,47 +107,74 @@ def product(bdd, xs: list[Transition], ys: list[Transition]) -> list[Transition]
     return prune(bdd, out)
 
 
+def _state_order(f: Formula, max_states: int) -> tuple[list[Formula], list[Formula]]:
+    """Return the alternating states of ``f`` in creation order and in dependency order.
+
+    Creation order numbers a state before the states its transitions mention (depth first,
+    children in the order the transitions read them), as Gastin & Oddoux's recursion does.
+    Dependency order lists every state after the states its transitions are built from, so
+    ``build_alternating`` can fill them in one loop. Both come from one walk on an explicit
+    stack: a formula nested deeper than Python's recursion limit still translates.
+    Raises ResourceLimit past ``max_states`` states.
+    """
+    created: dict[Formula, int] = {}
+    finished: list[Formula] = []
+    # ("bar" | "trans", g): what X g, resp. g, asks; ("state", g); ("done", g): g is built.
+    stack: list[tuple[str, Formula]] = [("bar", f)]
+    while stack:
+        kind, g = stack.pop()
+        if kind == "done":
+            finished.append(g)
+            continue
+        if isinstance(g, Const):
+            continue
+        if kind != "state":
+            if isinstance(g, (And, Or)):
+                stack.extend((kind, a) for a in reversed(g.args))
+            elif kind == "bar" or not isinstance(g, (Prop, Not)):
+                stack.append(("state", g))
+            continue
+        if g in created:
+            continue
+        if len(created) >= max_states:
+            raise too_many_states(max_states)
+        created[g] = len(created)
+        stack.append(("done", g))
+        rec = _recurrence(g)
+        if rec is not None:
+            reads = [("trans", rec)]
+        elif isinstance(g, (Prop, Not)):
+            reads = []
+        elif isinstance(g, Next):
+            reads = [("bar", g.arg)]
+        elif isinstance(g, (Until, WeakUntil, Release)):
+            reads = [("trans", g.right), ("trans", g.left)]
+        elif isinstance(g, StrongRelease):
+            reads = [("trans", g.left), ("trans", g.right)]
+        elif isinstance(g, (Finally, Globally)):
+            reads = [("trans", g.arg)]
+        else:
+            raise ValueError(f"not in negation normal form: {type(g).__name__}")
+        stack.extend(reversed(reads))
+    return list(created), finished
+
+
 def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> Alternating:
     """Return the very weak alternating automaton of the NNF formula ``f``.
 
-    ``bdd`` is a manager with the variables ``ap``. Raises ResourceLimit when the automaton
-    would have more than ``max_states`` states.
+    ``bdd`` is a manager from ``automata.reduce.new_manager(ap)``. Raises ResourceLimit when
+    the automaton would have more than ``max_states`` states.
     """
-    index: dict[Formula, int] = {}
-    states: list[Formula] = []
-    delta: list[list[StateTransition]] = []
+    states, build_order = _state_order(f, max_states)
+    index = {g: q for q, g in enumerate(states)}
+    var = prop_index(ap)
+    delta: list[list[StateTransition] | None] = [None] * len(states)
     final = 0
     top = [(bdd.true, 0)]
 
-    def state(g: Formula) -> int:
-        nonlocal final
-        q = index.get(g)
-        if q is not None:
-            return q
-        q = index[g] = len(states)
-        if q >= max_states:
-            raise too_many_states(max_states)
-        states.append(g)
-        delta.append([])
-        bit = 1 << q
-        if _recurrence(g) is not None:
-            final |= bit
-            delta[q] = recurrence(g, bit)
-        elif isinstance(g, (Until, Finally, StrongRelease)):
-            final |= bit
-            delta[q] = prune_state(bdd, [(a, e, not e & bit) for a, e in body(g, bit)])
-        else:
-            delta[q] = [(a, e, False) for a, e in body(g, bit)]
-        return q
-
-    def recurrence(g: Formula, bit: int) -> list[StateTransition]:
-        # G F φ: start an obligation φ now (good) or postpone (bad); either way stay.
-        loop = [(bdd.true, bit)]
-        start = product(bdd, trans(_recurrence(g)), loop)
-        return prune_state(bdd, [(a, e, True) for a, e in start] + [(bdd.true, bit, False)])
-
     def bar(g: Formula) -> list[Transition]:
-        # The formula as a DNF over states: what X g asks of the next position.
+        # The formula as a DNF over states: what X g asks of the next position. Recursion
+        # only through ∧ and ∨ (whose nesting the parser bounds).
         if isinstance(g, Const):
             return top if g.value else []
         if isinstance(g, And):
@@ -161,17 +184,17 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
             return acc
         if isinstance(g, Or):
             return prune(bdd, [t for a in g.args for t in bar(a)])
-        return [(bdd.true, 1 << state(g))]
+        return [(bdd.true, 1 << index[g])]
 
     def trans(g: Formula) -> list[Transition]:
         if isinstance(g, Const):
             return top if g.value else []
         if isinstance(g, Prop):
-            return [(bdd.var(g.name), 0)]
+            return [(bdd.var(var[g.name]), 0)]
         if isinstance(g, Not):
             if not isinstance(g.arg, Prop):
                 raise ValueError(f"not in negation normal form: {g!r}")
-            return [(~bdd.var(g.arg.name), 0)]
+            return [(~bdd.var(var[g.arg.name]), 0)]
         if isinstance(g, And):
             acc = top
             for a in g.args:
@@ -179,7 +202,7 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
             return acc
         if isinstance(g, Or):
             return prune(bdd, [t for a in g.args for t in trans(a)])
-        return prune(bdd, [(a, e) for a, e, _ in delta[state(g)]])
+        return prune(bdd, [(a, e) for a, e, _ in delta[index[g]]])  # built before (build_order)
 
     def body(g: Formula, bit: int) -> list[Transition]:
         loop = [(bdd.true, bit)]
@@ -200,6 +223,21 @@ def build_alternating(f: Formula, ap: tuple[str, ...], bdd, max_states: int) -> 
         if isinstance(g, Globally):
             return product(bdd, trans(g.arg), loop)
         raise ValueError(f"not in negation normal form: {type(g).__name__}")
+
+    for g in build_order:
+        q = index[g]
+        bit = 1 << q
+        rec = _recurrence(g)
+        if rec is not None:
+            # G F φ: start an obligation φ now (good) or postpone (bad); either way stay.
+            final |= bit
+            start = product(bdd, trans(rec), [(bdd.true, bit)])
+            delta[q] = prune_state(bdd, [(a, e, True) for a, e in start] + [(bdd.true, bit, False)])
+        elif isinstance(g, (Until, Finally, StrongRelease)):
+            final |= bit
+            delta[q] = prune_state(bdd, [(a, e, not e & bit) for a, e in body(g, bit)])
+        else:
+            delta[q] = [(a, e, False) for a, e in body(g, bit)]
 
     initial = tuple(e for _, e in bar(f))  # bar's labels are always true
     return Alternating(

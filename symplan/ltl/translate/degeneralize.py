@@ -19,21 +19,26 @@ from dataclasses import replace
 from itertools import permutations
 from typing import Callable, Sequence
 
-from ...automata.reduce import Graph, sccs, scc_info
-from .alternating import too_many_states
+from ...errors import ResourceLimit
+
+from ...automata.limits import Work, too_many_states
+from ...automata.reduce import Graph, can_reach, sccs, scc_info
 
 _SEARCH_BUDGET = 4000  # edges × marks beyond which the mark order is not searched
+_SEARCH_SHARE = 0.25  # of the work budget, beyond which ranking candidate orders stops
+_TRIES_SHARE = 0.5  # of the work budget, beyond which no further candidate is finished
 
 __all__ = ["degeneralize", "degeneralize_best", "drop_implied_marks", "reorder_marks"]
 
 
-def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False) -> Graph:
+def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False, work: Work | None = None) -> Graph:
     """Return a state-based Büchi automaton with the language of the generalized ``g``.
 
     Any level is a correct start inside a component (only what repeats counts), so the
     entry level is free: the one the target was first built at, else 0 — or, with
     ``enter_accepting``, the accepting level n (what ``F a`` wants: one accepting sink).
-    Raises ResourceLimit when it would have more than ``max_states`` states.
+    Raises ResourceLimit when it would have more than ``max_states`` states, or when building
+    it spends the rest of ``work`` (one step per edge made).
     """
     n = g.num_marks
     if g.accepting is not None:
@@ -65,6 +70,11 @@ def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False) -> Gr
     k = 0
     while k < len(order):
         s, level = order[k]
+        if work is not None:
+            work.spend(len(out[s]))
+        # One edge per target right away: a state of GF p1 & … & GF pn has 2^n edges, which
+        # the levels would otherwise copy n + 1 times.
+        joined: dict[int, object] = {}
         for label, m, d in out[s]:
             if not good[comp[d]]:
                 j = 0
@@ -74,7 +84,9 @@ def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False) -> Gr
                 j = 0 if level == n else level
                 while j < n and m >> j & 1:
                     j += 1
-            edges.append((k, label, 0, visit(d, j)))
+            t = visit(d, j)
+            joined[t] = joined[t] | label if t in joined else label
+        edges.extend((k, label, 0, t) for t, label in joined.items())
         k += 1
     accepting = frozenset(i for i, (_, level) in enumerate(order) if level == n)
     return Graph(g.bdd, g.ap, len(order), initial, tuple(edges), 0, accepting)
@@ -88,8 +100,12 @@ def _cycle_edges(g: Graph) -> list[int]:
 
 def reorder_marks(g: Graph, order: Sequence[int]) -> Graph:
     """Return ``g`` with mark ``order[i]`` renamed ``i``; marks left out of ``order`` vanish."""
+    table: dict[int, int] = {}  # per mark set on an edge, not per possible mark set
+
     def rename(m: int) -> int:
-        return sum(1 << i for i, k in enumerate(order) if m >> k & 1)
+        if m not in table:
+            table[m] = sum(1 << i for i, k in enumerate(order) if m >> k & 1)
+        return table[m]
 
     edges = tuple((s, lb, rename(m), d) for s, lb, m, d in g.edges)
     return replace(g, edges=edges, num_marks=len(order))
@@ -114,18 +130,23 @@ def drop_implied_marks(g: Graph) -> Graph:
 
 
 def _plain_size(
-    g: Graph, comp: list[int], good: list[bool], order: Sequence[int], enter: bool, max_states: int
+    g: Graph, comp: list[int], good: list[bool], order: Sequence[int], enter: bool, max_states: int,
+    work: Work,
 ) -> int:
     """Return the number of useful states ``degeneralize`` would build for this order and policy.
 
     The same construction as ``degeneralize`` on integers only (no labels), then the count of
     states that reach an accepting cycle: the cheap score the search ranks candidates by.
+    Spends one step of ``work`` per edge visited.
     """
     n = len(order)
-    table = [sum(1 << i for i, k in enumerate(order) if m >> k & 1) for m in range(1 << g.num_marks)]
+    table: dict[int, int] = {}  # only the mark sets on edges: there may be 2^n others
     out: list[list[tuple[int, int]]] = [[] for _ in range(g.num_states)]
     for s, _, m, d in g.edges:
+        if m not in table:
+            table[m] = sum(1 << i for i, k in enumerate(order) if m >> k & 1)
         out[s].append((table[m], d))
+    work.spend(len(g.edges))
     entry = n if enter else 0
     index: dict[tuple[int, int], int] = {}
     first_level: dict[int, int] = {}
@@ -148,6 +169,7 @@ def _plain_size(
     k = 0
     while k < len(order_):
         s, level = order_[k]
+        work.spend(len(out[s]))
         for m, d in out[s]:
             if not good[comp[d]]:
                 j = 0
@@ -164,61 +186,83 @@ def _plain_size(
         ba_comp[i] for i, (_, level) in enumerate(order_)
         if level == n and any(ba_comp[j] == ba_comp[i] for j in succ[i])
     }
-    pred: list[list[int]] = [[] for _ in order_]
-    for i, ss in enumerate(succ):
-        for j in ss:
-            pred[j].append(i)
-    alive = {i for i in range(len(order_)) if ba_comp[i] in accepting_comp}
-    stack = list(alive)
-    while stack:
-        for p in pred[stack.pop()]:
-            if p not in alive:
-                alive.add(p)
-                stack.append(p)
-    return len(alive)
+    return len(can_reach(succ, (i for i in range(len(order_)) if ba_comp[i] in accepting_comp)))
 
 
-def _candidates(g: Graph, max_states: int, limit: int = 120) -> list[tuple[tuple[int, ...], bool]]:
-    """Return (mark order, entry policy) pairs, best first by the plain degeneralization's size."""
+def _candidates(
+    g: Graph, max_states: int, work: Work, finished: int, limit: int = 120
+) -> list[tuple[tuple[int, ...], bool]]:
+    """Return (mark order, entry policy) pairs, best first by the plain degeneralization's size
+    when there are more than ``finished`` of them (the number the caller finishes).
+
+    The search is optional effort: it stops (keeping what it ranked) once a quarter of
+    ``work`` is used, so many marks never make it exponential.
+    """
     n = g.num_marks
     comp, good = scc_info(g)
+    natural = tuple(range(n))
 
     def size(order, enter: bool = False) -> int:
-        return _plain_size(g, comp, good, order, enter, max_states)
+        return _plain_size(g, comp, good, order, enter, max_states, work)
+
+    def affordable() -> bool:
+        return work.share(_SEARCH_SHARE)
 
     orders: list[tuple[int, ...]]
     if len(g.edges) * n > _SEARCH_BUDGET:
-        orders = [tuple(range(n))]  # too large to search: the natural order, both policies
+        orders = [natural]  # too large to search: the natural order, both policies
     elif n <= 5:
         orders = list(permutations(range(n)))
     else:
         # Too many orders: insert the marks one by one where the partial order is smallest.
         order: list[int] = []
         for j in range(n):
+            if not affordable():
+                order = []
+                break
             tries = [tuple(order[:i] + [j] + order[i:]) for i in range(len(order) + 1)]
             order = list(min(tries, key=lambda o: size(o + tuple(k for k in range(n) if k not in o))))
-        orders = [tuple(range(n)), tuple(order)]
+        orders = [natural, tuple(order)] if order else [natural]
     pairs = [(o, e) for o in orders[:limit] for e in (False, True)]
-    sizes = {p: size(*p) for p in pairs}
+    if len(pairs) <= finished:
+        return pairs  # all of them get finished: no need to rank
+    sizes: dict[tuple[tuple[int, ...], bool], float] = {}
+    for p in pairs:  # unranked pairs (the search ran out) go last, in their order
+        sizes[p] = size(*p) if p[0] == natural or affordable() else float("inf")
     return sorted(pairs, key=lambda p: sizes[p])
 
 
 def degeneralize_best(
-    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 10
+    g: Graph, max_states: int, finish: Callable[[Graph], Graph], tries: int = 10,
+    work: Work | None = None,
 ) -> Graph:
-    """Degeneralize ``g`` in a few promising ways; return the smallest after ``finish``."""
+    """Degeneralize ``g`` in a few promising ways; return the smallest after ``finish``.
+
+    The first way is always finished (its ResourceLimit, from ``max_states`` or ``work``,
+    propagates); the others only while less than half of ``work`` is used, and one that
+    runs out of it is dropped.
+    """
+    if work is None:
+        work = Work(max_states)
     if g.accepting is not None:
         return finish(g)
     g = drop_implied_marks(g)
     best = None
     seen = set()
-    for order, enter in _candidates(g, max_states)[:tries]:
-        h = degeneralize(reorder_marks(g, order), max_states, enter)
-        key = (h.initial, h.edges, h.accepting)
-        if key in seen:  # orders that differ only on marks no edge tells apart
-            continue
-        seen.add(key)
-        h = finish(h)
+    for order, enter in _candidates(g, max_states, work, tries)[:tries]:
+        if best is not None and not work.share(_TRIES_SHARE):
+            break
+        try:
+            h = degeneralize(reorder_marks(g, order), max_states, enter, work)
+            key = (h.initial, h.edges, h.accepting)
+            if key in seen:  # orders that differ only on marks no edge tells apart
+                continue
+            seen.add(key)
+            h = finish(h)
+        except ResourceLimit:
+            if best is None:
+                raise
+            break
         if best is None or (h.num_states, len(h.edges)) < (best.num_states, len(best.edges)):
             best = h
     return best

@@ -17,13 +17,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .alternating import Alternating, too_many_states
+from ...automata.limits import EDGES_PER_STATE, too_many_states, too_many_transitions
+from .alternating import Alternating
 
 __all__ = ["Generalized", "build_generalized", "transitions"]
 
 MarkedTransition = tuple[Any, int, int]  # (label BDD, target mask, mark mask over final states)
 _PRUNE_LIMIT = 300
-_EDGES_PER_STATE = 20  # transitions allowed per allowed state, in one state and in all
 
 
 @dataclass(frozen=True)
@@ -69,11 +69,13 @@ def _members(mask: int):
         mask ^= low
 
 
-def transitions(vwaa: Alternating, mask: int, budget: int) -> list[MarkedTransition]:
+def transitions(vwaa: Alternating, mask: int, max_states: int) -> list[MarkedTransition]:
     """Return the pruned transitions of the conjunction ``mask`` of alternating states.
 
-    Raises ResourceLimit when the partial products grow past ``budget``.
+    Raises ResourceLimit when the partial products grow past the transition limit
+    (``limits.EDGES_PER_STATE × max_states``).
     """
+    budget = EDGES_PER_STATE * max_states
     bdd = vwaa.bdd
     partial: list[MarkedTransition] = [(bdd.true, 0, 0)]
     # Members with one transition first: they do not multiply the partial products.
@@ -90,7 +92,7 @@ def transitions(vwaa: Alternating, mask: int, budget: int) -> list[MarkedTransit
         if not partial:
             return []
         if len(partial) > budget:
-            raise too_many_states(budget // _EDGES_PER_STATE, f": a state has over {budget} transitions")
+            raise too_many_transitions(max_states, one_state=True)
     # Gastin & Oddoux's marks: f is fulfilled when absent from the target, or on the letters
     # where one of f's own good transitions is implied (whichever member chose).
     pieces = [(a, e, m | (vwaa.final & ~e)) for a, e, m in partial]
@@ -134,12 +136,12 @@ def build_generalized(vwaa: Alternating, max_states: int) -> Generalized:
     initial = tuple(dict.fromkeys(visit(e) for e in vwaa.initial))
     raw_edges = []
     k = 0
-    budget = _EDGES_PER_STATE * max_states
+    budget = EDGES_PER_STATE * max_states
     while k < len(order):
-        for a, e, m in transitions(vwaa, order[k], budget):
+        for a, e, m in transitions(vwaa, order[k], max_states):
             raw_edges.append((k, a, m, visit(e)))
         if len(raw_edges) > budget:
-            raise too_many_states(max_states, f": over {budget} transitions")
+            raise too_many_transitions(max_states, one_state=False)
         k += 1
     # Number the final states that some state mentions; the others mark every edge.
     used = 0
