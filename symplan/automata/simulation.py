@@ -18,6 +18,8 @@ from .limits import Work
 __all__ = ["simulation_classes"]
 
 Bdd = Any  # a dd Function
+_CHARGE_EVERY = 64  # edges of one state between two charges of its signature's size
+_SIFT_ABOVE_MARKS = 6  # more marks than this: let CUDD reorder while signatures are built
 
 
 def _vars(bdd, prefix: str, count: int) -> list[Bdd]:
@@ -52,7 +54,11 @@ def simulation_classes(
     # A signature relates an edge's marks to its label: for GF p1 & … & GF pn the marks must
     # sit beside the labels, for p0 U (p1 U … U p19) above them, else a signature takes
     # millions of nodes. So CUDD's sifting may reorder while signatures are built; the order
-    # is put back afterwards, so guards (and everything else) do not depend on it.
+    # is put back afterwards, so guards (and everything else) do not depend on it. With few
+    # marks the blow-up is at most 2^marks and sifting costs more than it saves (u-left n=7:
+    # 0.3 s without, 0.5 s with).
+    if num_marks <= _SIFT_ABOVE_MARKS:
+        return _classes(bdd, num_states, edges, num_marks, state_sig, work, mark_vars)
     saved = sorted(bdd.vars, key=bdd.level_of_var)
     bdd.configure(reordering=True)
     try:
@@ -86,8 +92,12 @@ def _classes(bdd, num_states, edges, num_marks, state_sig, work, mark_vars):
         sig = []
         for p in range(num_states):
             s = bdd.false
-            for term, dst in out[p]:
+            for i, (term, dst) in enumerate(out[p], 1):
                 s |= term & image[cls[dst]]
+                if work is not None and i % _CHARGE_EVERY == 0:
+                    # A union costs about the size of what it builds: charge that, so a
+                    # signature growing to millions of nodes stops at the work limit.
+                    work.spend(s.dag_size)
             sig.append(state_sig[p] & s)
         new_cls, new_above = _partition(bdd, sig, cls, above, work)
         if work is not None:
