@@ -224,6 +224,24 @@ PARAMETRIC = [  # (key, display name, formulas, proved minimum sizes or None)
     ("fair-response", "fair response θn n=1..4 (GO01)", [_fair_response(n) for n in range(1, 5)], None),
 ]
 
+# Families whose automata stay small while the generalized automaton has one acceptance mark
+# per operand: the translator's time, not its size, is what they test. Each cell is one run.
+SCALING = [  # (key, display name, formula for n)
+    ("u-chain", "p0 U p1 U … U p(n-1)", lambda n: " U ".join(f"p{i}" for i in range(n))),
+    ("u-chain3", "p0 U p1 U p2 U p0 U … (n operands over 3 propositions)",
+     lambda n: " U ".join(f"p{i % 3}" for i in range(n))),
+    ("and-gf", "GF p1 & … & GF pn", lambda n: " & ".join(f"GF p{i}" for i in range(1, n + 1))),
+]
+SCALING_N = (8, 10, 12, 16, 20)
+# The same cells at commit eefbbc1, before the work limit and the fixes of 9ad0622 (one run
+# each in a subprocess killed after 60 s; states, seconds).
+SCALING_BEFORE = {
+    "u-chain": {8: "8, 0.05", 10: "10, 0.06", 12: "12, 0.16", 16: "16, 4.10", 20: "killed after 60 s"},
+    "u-chain3": {8: "6, 0.05", 10: "7, 0.05", 12: "9, 0.05", 16: "11, 0.09", 20: "14, 0.82"},
+    "and-gf": {8: "9, 0.13", 10: "11, 0.23", 12: "13, 2.25", 16: "killed after 60 s",
+               20: "transition limit, 0.55"},
+}
+
 FAMILIES = [
     ("dac", "Dwyer et al. specification patterns (dac)", DAC, None),
     ("eh", "Etessami–Holzmann (eh)", EH, None),
@@ -367,6 +385,35 @@ def family_rows(name: str, formulas: list[str], reference, ltl2ba) -> tuple[str,
     )
 
 
+def scaled(formula: str) -> tuple[str, str, str]:
+    """Return (states, transitions, seconds) of one translation, or ("limit", which limit, seconds)."""
+    from symplan.errors import ResourceLimit
+
+    t = time.perf_counter()
+    try:
+        b = translate(parse(formula))
+    except ResourceLimit as e:
+        which = re.search(r"the (\w+) limit|exceeds \d+ states", str(e))
+        name = "state" if which is None or which.group(1) is None else which.group(1)
+        return "limit", f"{name} limit", f"{time.perf_counter() - t:.2f}"
+    return str(b.num_states), str(b.num_transitions), f"{time.perf_counter() - t:.2f}"
+
+
+def scaling_table() -> list[str]:
+    """Return the markdown rows of the SCALING families at SCALING_N."""
+    out = [
+        "| family | n | states | transitions | seconds | before (eefbbc1): states, seconds |",
+        "|---|---|---|---|---|---|",
+    ]
+    for key, name, make in SCALING:
+        for n in SCALING_N:
+            states, transitions, seconds = scaled(make(n))
+            before = SCALING_BEFORE[key].get(n, "not measured")
+            cell = name.replace("|", "\\|")
+            out.append(f"| {cell} | {n} | {states} | {transitions} | {seconds} | {before} |")
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--write", action="store_true", help="rewrite benchmarks/translator.md")
@@ -417,6 +464,9 @@ def main(argv=None) -> int:
             out.append(f"| {fam} | `{cell}` | {o} | {t} |")
     else:
         out.append("None.")
+    out.append("")
+    out.append("## Many acceptance marks: time, and the limits, as n grows\n")
+    out.extend(scaling_table())
     text = "\n".join(out)
     print(text)
     if args.write:
@@ -447,6 +497,13 @@ al. report LTL2BA 25 states, Spot (of 2009) 31, minimum 16; we build 16 (n=1..3:
 states of the never claim LTL2BA prints for the formula written in its SPIN syntax (a W b as
 `b V (b || a)`). "Ours ≤ LTL2BA" compares the family totals; the last table lists every single
 formula where our automaton is larger.
+
+"Many acceptance marks": one translation per cell, default limits (`--max-states` 5000, so
+100,000 transitions and 2,000,000 work steps, see `symplan/automata/limits.py`); "limit" is
+the ResourceLimit the translator raised, named by the limit it hit. and-gf n has 2^n
+transitions in its generalized automaton, so it reaches the transition limit at n = 17.
+The "before" column was measured at eefbbc1 (the commit before these fixes) the same way,
+each cell in a subprocess killed after 60 s.
 
 "Proved minimum" for the parametric families is the proved minimum size of a Büchi automaton
 (Cichoń, Czubak, Jasiński, DepCoS'09: n+1 for and-gf, 2^n for and-f; for u-left, 2^(n-1) by the
