@@ -19,9 +19,6 @@ those differ from the defaults, so each regime keeps its own record.
 from __future__ import annotations
 
 import argparse
-import json
-import math
-import os
 import sys
 from fractions import Fraction
 from pathlib import Path

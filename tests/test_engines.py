@@ -15,7 +15,7 @@ from symplan.automata.buchi import Buchi
 from symplan.errors import Infeasible
 from symplan.explicit import solve as explicit_solve
 from symplan.ltl.parse import parse
-from symplan.ltl.syntax import TRUE, Not, Prop
+from symplan.ltl.syntax import TRUE, Prop
 from symplan.ltl.translate import translate
 from symplan.symbolic import solve as symbolic_solve
 from symplan.systems import load_system
