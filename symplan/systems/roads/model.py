@@ -61,11 +61,11 @@ from pathlib import Path
 from typing import Any, Iterator
 
 
-from ..errors import FormatError, ModelError
-from ..textfile import parse_toml, read_text
-from ..numbers import decimal_text, to_fraction
-from .builder import SystemBuilder
-from .ts import WeightedTS
+from ...errors import FormatError, ModelError
+from ...textfile import parse_toml, read_text
+from ...numbers import decimal_text, to_fraction
+from ..builder import SystemBuilder
+from ..ts import WeightedTS
 
 __all__ = [
     "ARMS",
