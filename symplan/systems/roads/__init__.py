@@ -49,11 +49,11 @@ per road, ``Road.polyline``, ``RoadNetwork.point_along`` (a point on a lane at a
 ``RoadNetwork.legs`` (each edge of the compiled system as a stretch of one lane).
 
 The package, one idea per module: ``vocabulary`` (arms, units, names), ``model`` (the values and
-their geometry), ``validate`` (what a valid network is), ``compile`` (``compile_network``),
+their geometry), ``validate`` (what a valid network is), ``compiler`` (``compile_network``),
 ``toml_io`` (``read_roads``, ``load_roads``).
 """
 
-from .compile import compile_network
+from .compiler import compile_network
 from .model import Intersection, Leg, Lot, Road, RoadNetwork, StateInfo
 from .toml_io import load_roads, read_roads
 from .vocabulary import ARMS, UNITS
