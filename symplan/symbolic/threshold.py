@@ -55,16 +55,7 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
             raise Infeasible()
         else:
             grown += table.settle_next()
-    hi, g_hi, data_hi = found
-    while hi - failed > 1:
-        mid = (hi + failed) // 2
-        counters.probes += 1
-        g = table.graph(mid)
-        data = holds(g, data_hi)
-        if data is None:
-            failed = mid
-        else:
-            hi, g_hi, data_hi = mid, g, data
+    hi, g_hi, data_hi = _bisect(failed, *found, table.graph, holds, counters)
     table.observe()
     return table.costs[hi], g_hi, data_hi
 
@@ -89,11 +80,16 @@ def least_integer_threshold(segments: BoundedSegments, holds: Predicate, lower: 
         if tau >= upper:
             raise Infeasible()
         tau = min(2 * tau, upper)
-    hi, g_hi, data_hi = tau, g, data
+    return _bisect(failed, tau, g, data, segments.graph, holds, counters)
+
+
+def _bisect(failed: int, hi: int, g_hi: SegmentGraph, data_hi: Any,
+            graph_at: Callable[[int], SegmentGraph], holds: Predicate, counters: Any) -> tuple[int, SegmentGraph, Any]:
+    """Narrow (failed, hi] to the least point where ``holds``, warm-starting each probe from ``hi``'s data."""
     while hi - failed > 1:
         mid = (hi + failed) // 2
         counters.probes += 1
-        g = segments.graph(mid)
+        g = graph_at(mid)
         data = holds(g, data_hi)
         if data is None:
             failed = mid

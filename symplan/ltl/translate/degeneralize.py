@@ -31,6 +31,18 @@ _TRIES_SHARE = 0.5  # of the work budget, beyond which no further candidate is f
 __all__ = ["degeneralize", "degeneralize_best", "drop_implied_marks", "reorder_marks"]
 
 
+
+def _next_level(level: int, marks: int, n: int) -> int:
+    """Return the level counter after an edge carrying ``marks`` inside a component.
+
+    Level ``n`` is the accepting one; leaving it starts over at 0, and every mark the edge
+    carries in the awaited order moves the counter one level up.
+    """
+    j = 0 if level == n else level
+    while j < n and marks >> j & 1:
+        j += 1
+    return j
+
 def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False, work: Work | None = None) -> Graph:
     """Return a state-based Büchi automaton with the language of the generalized ``g``.
 
@@ -81,9 +93,7 @@ def degeneralize(g: Graph, max_states: int, enter_accepting: bool = False, work:
             elif comp[d] != comp[s]:
                 j = first_level.get(d, entry)
             else:
-                j = 0 if level == n else level
-                while j < n and m >> j & 1:
-                    j += 1
+                j = _next_level(level, m, n)
             t = visit(d, j)
             joined[t] = joined[t] | label if t in joined else label
         edges.extend((k, label, 0, t) for t, label in joined.items())
@@ -176,9 +186,7 @@ def _plain_size(
             elif comp[d] != comp[s]:
                 j = first_level.get(d, entry)
             else:
-                j = 0 if level == n else level
-                while j < n and m >> j & 1:
-                    j += 1
+                j = _next_level(level, m, n)
             succ[k].append(visit(d, j))
         k += 1
     ba_comp = sccs(len(order_), succ)
