@@ -70,6 +70,7 @@ from ..result import MAX_GAP_MODES, Lasso
 from ..systems.ts import WeightedTS
 from .exact import dijkstra as exact_dijkstra
 from .exact import exact_sum, preference_floats, widen
+from . import fixpoint_run
 from .bottleneck import SCycle, min_bottleneck_cycle, min_lex_bottleneck, min_run_bottleneck
 from .product import Product, build_product
 from .shortest_paths import LayeredSearch, SegmentGraph, TooLarge, batched_segments, path_to, shortest_path_tree
@@ -81,7 +82,8 @@ __all__ = ["solve", "run_costs"]
 # start over, so one search is faster while it fits (dense lots, 256²: 3 s CPU against 28 s
 # with a 2M budget)
 _MAX_PAIRS = 40_000_000
-_OPTIONS = {"initial_limit", "chunk_bytes", "dense_entries", "max_pairs"}
+_OPTIONS = {"initial_limit", "chunk_bytes", "dense_entries", "max_pairs", "method"}
+METHODS = ("auto", "pairs", "fixpoint")
 
 
 def run_costs(system: WeightedTS, pi: Formula, prefix: Sequence[int],
@@ -114,6 +116,11 @@ def run_costs(system: WeightedTS, pi: Formula, prefix: Sequence[int],
     if not len(cycle):
         raise ValueError("π never holds on the suffix")
     return int(cycle.max()) * scale, int(gaps[starts < p + 2 * n].max()) * scale
+
+
+def prefer_fixpoint(prod: Product) -> bool:
+    """The rule ``method="auto"`` follows: the fixpoint search where the pair table would be large."""
+    return False
 
 
 def _has_fair_cycle(prod: Product) -> bool:
@@ -245,9 +252,54 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     if not _has_fair_cycle(prod):
         raise Infeasible()
 
+    method = options.get("method", "auto")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
+    if method == "auto":
+        method = "fixpoint" if prefer_fixpoint(prod) else "pairs"
+    if method == "fixpoint" and not fixpoint_run.applies(prod):
+        method = "pairs"  # weights beyond int64: the pair table's exact searches
+    if method == "fixpoint":
+        t = time.perf_counter()
+        prefix_v, cycle_v, value, stats = fixpoint_run.plan(prod, cost)
+        seconds.update(stats.pop("seconds"))
+        stats.update(backend="numpy", method="fixpoint")
+        run = (prefix_v, cycle_v)
+    else:
+        run, value, stats = _pairs(prod, system, cost, options, seconds)
+    prefix_v, suffix_v = _tuck(*run)
+    prefix = tuple(int(prod.system[v]) for v in prefix_v)
+    suffix = tuple(int(prod.system[v]) for v in suffix_v)
+    c, c_run = run_costs(system, pi, prefix, suffix)
+    _, scale = system.integer_weights
+    if (c_run < c or (cost == "suffix" and c != value * scale)
+            or (cost != "suffix" and c_run != value * scale)):
+        raise AssertionError(f"explicit engine: witness costs ({c}, {c_run}) disagree with the optimum "
+                             f"{value * scale}")
+    return Lasso(
+        prefix=prefix,
+        suffix=suffix,
+        cost=c,
+        cost_run=c_run,
+        product_states=prod.full_size,
+        reachable_states=prod.num_vertices,
+        buchi_path=tuple(int(prod.buchi[v]) for v in (*prefix_v, *suffix_v)),
+        stats={
+            **stats,
+            "product_edges": prod.num_edges,
+            "accepting_states": int(prod.accepting.sum()),
+            "seconds": seconds,
+        },
+    )
+
+
+
+def _pairs(prod: Product, system: WeightedTS, cost: str, options: dict[str, Any],
+           seconds: dict[str, float]) -> tuple[tuple[list[int], list[int]], int, dict[str, Any]]:
+    """Plan with the table of segments between S-states (``shortest_paths``, ``bottleneck``)."""
     t = time.perf_counter()
     graph = SegmentGraph(prod)
-    ints, scale = system.integer_weights
+    ints, _ = system.integer_weights
     max_w = max(ints)
     starts = start_cost = leads = None
     if cost != "suffix":
@@ -311,33 +363,14 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     t = time.perf_counter()
     run = _assemble(prod, graph, layered, plan, min(lim, plan.value), cost, leads)  # no segment is longer
     seconds["witness"] = time.perf_counter() - t
-    prefix_v, suffix_v = _tuck(*run)
-    prefix = tuple(int(prod.system[v]) for v in prefix_v)
-    suffix = tuple(int(prod.system[v]) for v in suffix_v)
-    c, c_run = run_costs(system, pi, prefix, suffix)
-    if (c_run < c or (cost == "suffix" and c != plan.value * scale)
-            or (cost != "suffix" and c_run != plan.value * scale)):
-        raise AssertionError(f"explicit engine: witness costs ({c}, {c_run}) disagree with the optimum "
-                             f"{plan.value * scale}")
-    return Lasso(
-        prefix=prefix,
-        suffix=suffix,
-        cost=c,
-        cost_run=c_run,
-        product_states=prod.full_size,
-        reachable_states=prod.num_vertices,
-        buchi_path=tuple(int(prod.buchi[v]) for v in (*prefix_v, *suffix_v)),
-        stats={
-            "backend": backend,
-            "product_edges": prod.num_edges,
-            "pi_states": graph.ns,
-            "accepting_states": int(prod.accepting.sum()),
-            "segments": len(seg.c0),
-            "limit_rounds": rounds,
-            "batches": batches,
-            "seconds": seconds,
-        },
-    )
+    return run, plan.value, {
+        "backend": backend,
+        "method": "pairs",
+        "pi_states": graph.ns,
+        "segments": len(seg.c0),
+        "limit_rounds": rounds,
+        "batches": batches,
+    }
 
 
 def _assemble(prod: Product, graph: SegmentGraph, layered: Any, plan: SCycle, limit: int | float, cost: str,

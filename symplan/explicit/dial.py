@@ -1,0 +1,203 @@
+"""One bounded, multi-seed segment search over a CSR graph of product vertices, vectorized per cost bucket.
+
+The decision procedure (``fixpoint``) asks, for a set of S-states, which S-states have a segment
+of cost ≤ τ into it (backward), and its witness asks for a concrete minimum segment out of one
+S-state (forward). Both are the same search:
+
+- *seeds* are expanded at cost 0 but not settled (a segment may return to its own start);
+- a vertex in the *stop* set (S) reached by an edge is a *hit*, recorded with its cost and not
+  expanded (a segment ends at the first S-state it meets);
+- every other vertex is a label ``2v + f``, ``f`` the "F seen" flag (an accepting vertex on the
+  segment so far, endpoints included; ``accepting=None`` tracks no flag: ``f`` is always 0);
+- costs above ``bound`` are dropped.
+
+Weights are integers ≥ 1, so with buckets ``[k·w, (k+1)·w)`` (``w`` the least weight) no label
+in a bucket can improve another of the same bucket: a whole bucket settles at once, a few numpy
+operations over every label in it (Dial's buckets, widened to the least weight). The best cost
+of every label persists between ``run`` calls, so seeding more targets later (the reachability
+rounds of ``fixpoint``) only re-expands the labels whose cost improves — a shortest-path search
+from new sources, pruned by the old distances, is exact for the union of the sources.
+"""
+
+from __future__ import annotations
+
+import heapq
+
+import numpy as np
+
+from .arrays import expand_rows, first_of_each, unique_sorted
+
+__all__ = ["Csr", "Dial", "INF"]
+
+#: "not reached" for a cost; every cost this search meets is below it (``fixpoint`` checks the bound)
+INF = 2**62
+
+
+class Csr:
+    """Adjacency of product vertices: ``indptr`` (n + 1), neighbour ``nbr`` and ``weight`` per edge."""
+
+    __slots__ = ("indptr", "deg", "nbr", "weight", "n", "least", "distinct")
+
+    def __init__(self, indptr: np.ndarray, nbr: np.ndarray, weight: np.ndarray) -> None:
+        self.indptr, self.nbr, self.weight = indptr, nbr, weight
+        self.deg = np.diff(indptr)
+        self.n = len(indptr) - 1
+        self.distinct = unique_sorted(weight) if len(weight) else np.ones(1, dtype=np.int64)
+        self.least = max(1, int(self.distinct[0]))
+
+
+class Dial:
+    """The search of the module docstring; ``hits`` holds, per stop index and flag, the least cost found."""
+
+    def __init__(self, graph: Csr, stop_index: np.ndarray, num_stops: int, accepting: np.ndarray | None,
+                 bound: int, keep_pred: bool = False) -> None:
+        self.g, self.stop_index, self.acc, self.bound = graph, stop_index, accepting, int(bound)
+        self.keep_pred = keep_pred
+        self.best = np.full(2 * graph.n, INF, dtype=np.int64)
+        self.hits = np.full(2 * num_stops, INF, dtype=np.int64)
+        self.pending: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray | None]]] = {}
+        self.heap: list[int] = []
+        # (labels, parent labels) settled, and (hit keys, parents, costs): only with keep_pred
+        self.settled: list[tuple[np.ndarray, np.ndarray]] = []
+        self.hit_log: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self.steps = 0  # buckets settled, over every run (statistics)
+
+    # -- the search ---------------------------------------------------------------------------
+    def seed(self, vertices: np.ndarray) -> None:
+        """Expand ``vertices`` at cost 0 (flag: their own acceptance); a non-stop seed is settled at 0."""
+        v = np.asarray(vertices, dtype=np.int64)
+        if not len(v):
+            return
+        f = self.acc[v].astype(np.int64) if self.acc is not None else np.zeros(len(v), dtype=np.int64)
+        labels = 2 * v + f
+        free = self.stop_index[v] < 0
+        if free.any():
+            self.best[labels[free]] = 0
+            if self.keep_pred:
+                self.settled.append((labels[free], np.full(int(free.sum()), -1, dtype=np.int64)))
+        self._expand(labels, np.zeros(len(v), dtype=np.int64))
+
+    def run(self) -> None:
+        """Settle every label of cost ≤ ``bound`` that the seeds so far lead to."""
+        width = self.g.least
+        while self.heap:
+            key = heapq.heappop(self.heap)
+            chunks = self.pending.pop(key)
+            labels = np.concatenate([c[0] for c in chunks])
+            costs = np.concatenate([c[1] for c in chunks])
+            parents = np.concatenate([c[2] for c in chunks]) if self.keep_pred else None  # type: ignore[misc]
+            del chunks
+            # one entry per label, its cheapest (a bucket of width 1 has one cost)
+            if width > 1:
+                order = np.lexsort((costs, labels))
+                labels, costs = labels[order], costs[order]
+                first = np.ones(len(labels), dtype=bool)
+                np.not_equal(labels[1:], labels[:-1], out=first[1:])
+                labels, costs = labels[first], costs[first]
+                parents = parents[order][first] if parents is not None else None
+            elif parents is not None:
+                first_at = first_of_each(labels)
+                labels, costs, parents = labels[first_at], costs[first_at], parents[first_at]
+            else:
+                labels = unique_sorted(labels)
+                costs = np.full(len(labels), key, dtype=np.int64)
+            keep = costs < self.best[labels]
+            labels, costs = labels[keep], costs[keep]
+            parents = parents[keep] if parents is not None else None
+            if self.acc is not None and len(labels):
+                # a flag-1 label no more costly dominates its flag-0 twin (also one of this bucket)
+                one = (labels & 1) == 1
+                self.best[labels[one]] = costs[one]
+                keep = one | (costs < self.best[labels | 1])
+                labels, costs = labels[keep], costs[keep]
+                parents = parents[keep] if parents is not None else None
+            if not len(labels):
+                continue
+            self.best[labels] = costs
+            self.steps += 1
+            if parents is not None:
+                self.settled.append((labels, parents))
+            self._expand(labels, costs)
+
+    def _expand(self, labels: np.ndarray, costs: np.ndarray) -> None:
+        g = self.g
+        v = labels >> 1
+        rows, e = expand_rows(g.indptr[v], g.deg[v])
+        nc = costs[rows] + g.weight[e]
+        keep = nc <= self.bound
+        rows, e, nc = rows[keep], e[keep], nc[keep]
+        u = g.nbr[e].astype(np.int64)
+        nf = labels[rows] & 1
+        if self.acc is not None:
+            nf = nf | self.acc[u]
+        si = self.stop_index[u]
+        hit = si >= 0
+        if hit.any():
+            keys = 2 * si[hit].astype(np.int64) + nf[hit]
+            np.minimum.at(self.hits, keys, nc[hit])
+            if self.keep_pred:
+                self.hit_log.append((keys, labels[rows[hit]], nc[hit]))
+        free = ~hit
+        new = 2 * u[free] + nf[free]
+        nc = nc[free]
+        par = labels[rows[free]] if self.keep_pred else None
+        bucket = nc // g.least
+        if not len(bucket):
+            return
+        lo, hi = int(bucket.min()), int(bucket.max())
+        if lo == hi:
+            groups = [(lo, slice(None))]
+        else:
+            order = np.argsort(bucket, kind="stable")
+            bucket, new, nc = bucket[order], new[order], nc[order]
+            par = par[order] if par is not None else None
+            cut = np.flatnonzero(np.diff(bucket)) + 1
+            starts = np.concatenate([[0], cut])
+            ends = np.concatenate([cut, [len(bucket)]])
+            groups = [(int(bucket[a]), slice(int(a), int(b))) for a, b in zip(starts, ends)]
+        for key, part in groups:
+            chunk = (new[part], nc[part], par[part] if par is not None else None)
+            slot = self.pending.get(key)
+            if slot is None:
+                self.pending[key] = [chunk]
+                heapq.heappush(self.heap, key)
+            else:
+                slot.append(chunk)
+
+    # -- answers ------------------------------------------------------------------------------
+    def hit_cost(self, through_f: bool) -> np.ndarray:
+        """Per stop index, the least cost of a hit (through F only, or either flag); ``INF`` if none."""
+        if through_f:
+            return self.hits[1::2]
+        return np.minimum(self.hits[0::2], self.hits[1::2])
+
+    def path_to_hit(self, stop: int, through_f: bool, stop_vertices: np.ndarray) -> list[int]:
+        """Return the product vertices of a least-cost path from a seed to the hit ``stop`` (``keep_pred``)."""
+        keys = [2 * stop + 1] if through_f else [2 * stop, 2 * stop + 1]
+        k_all = np.concatenate([h[0] for h in self.hit_log])
+        p_all = np.concatenate([h[1] for h in self.hit_log])
+        c_all = np.concatenate([h[2] for h in self.hit_log])
+        mine = np.flatnonzero(np.isin(k_all, keys))
+        at = int(mine[np.lexsort((mine, c_all[mine]))[0]])  # cheapest, then first recorded
+        labels = np.concatenate([s[0] for s in self.settled]) if self.settled else np.zeros(0, dtype=np.int64)
+        parents = np.concatenate([s[1] for s in self.settled]) if self.settled else np.zeros(0, dtype=np.int64)
+        # the last settling of a label is its final one (costs only improve)
+        order = np.argsort(labels, kind="stable")
+        labels, parents = labels[order], parents[order]
+        last = np.ones(len(labels), dtype=bool)
+        np.not_equal(labels[1:], labels[:-1], out=last[:-1])
+        labels, parents = labels[last], parents[last]
+        chain: list[int] = []
+        node = int(p_all[at])
+        while True:
+            chain.append(node)
+            i = int(np.searchsorted(labels, node))
+            if i >= len(labels) or labels[i] != node:  # a seed: expanded, never settled
+                break
+            parent = int(parents[i])
+            if parent < 0:
+                break
+            node = parent
+        chain.reverse()
+        out = [x >> 1 for x in chain]
+        return out + [int(stop_vertices[stop])]

@@ -1,0 +1,214 @@
+"""The bottleneck by bisection over τ, one greatest fixpoint per probe, without a table of segments.
+
+For a candidate τ let H_τ be the S-graph of ``optimal_run`` (segments of cost ≤ τ; an *F-edge*
+is a segment ≤ τ that meets F). Its fair part is
+
+    W(τ) = νZ. μY. (PreF_τ(Z) ∪ Pre_τ(Y)) ∩ Z,
+
+the S-states from which a sequence of segments ≤ τ passes F infinitely often. ``Pre_τ(Y)`` (the
+S-states with a segment ≤ τ into Y) and ``PreF_τ(Z)`` (... with one that meets F) are one
+backward multi-target search each (``dial``), over the product's arrays: no per-source state.
+The inner μY runs in rounds — each round seeds the states that joined in the last one, and the
+search keeps its distances, so a round only re-expands what improves — and the round in which
+a state joins is its *rank*: a state of rank r > 0 has a segment ≤ τ to a state of rank < r, one
+of rank 0 an F-edge into W(τ).
+
+The three cost modes, as in ``optimal_run``'s docstring (Start = the first π-visits):
+
+    suffix  C* = min{τ : W(τ) ≠ ∅}            (every product state is reachable)
+    run     b* = min{b : Start ∩ W(b) ≠ ∅}
+    lex     τ* as for suffix, then min{b ≥ τ* : Start ∩ μY. (W(τ*) ∪ Pre_b(Y)) ≠ ∅}
+
+each monotone in its parameter, so the least one is found over the integers: doubling from
+the least weight (or τ*), then bisection, never beyond ``upper`` (a minimum segment is a simple
+path: at most |V| vertices of at most the largest weight). A probe below a holding τ starts its
+ν-iteration from W(τ) (W is monotone in τ).
+
+Witness: from a state of W(τ), follow rank-decreasing segments and, at rank 0, an F-edge into
+W(τ), each found by one forward search from that state alone (bounded by τ); the walk repeats a
+state within |W(τ)| steps, and the loop between the two visits contains an F-edge (ranks only
+decrease between F-edges). Only the states on this walk are ever searched from.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import Infeasible, ResourceLimit
+from .dial import INF, Csr, Dial
+from .product import Product
+
+__all__ = ["FixpointSearch", "Fair", "Walk"]
+
+
+@dataclass
+class Fair:
+    """W(τ) as a mask over S-indices, with the rank of each of its states (-1 outside)."""
+
+    tau: int
+    w: np.ndarray
+    rank: np.ndarray
+
+
+@dataclass
+class Walk:
+    """A plan on S-states: ``lead`` segments (product vertices each, S-state to S-state) then ``cycle`` ones."""
+
+    lead: list[list[int]]
+    cycle: list[list[int]]
+
+
+class FixpointSearch:
+    """The product's forward and backward adjacency, the S-states, and the searches over them."""
+
+    def __init__(self, prod: Product, max_steps: int = 50_000_000) -> None:
+        n = prod.num_vertices
+        self.n = n
+        self.s_vertices = np.flatnonzero(prod.pi).astype(np.int64)
+        self.ns = ns = len(self.s_vertices)
+        self.stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**31 else np.int64)
+        self.stop_index[self.s_vertices] = np.arange(ns)
+        self.accepting = prod.accepting.astype(np.int64)
+        w = prod.weights
+        # narrow copies where they fit: the backward arrays are this search's own memory
+        w_small = w.astype(np.int32) if len(w) and int(w.max()) < 2**31 else w
+        self.forward = Csr(prod.indptr, prod.indices, w_small)
+        order = np.argsort(prod.indices, kind="stable")
+        rev_indptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(prod.indices, minlength=n), out=rev_indptr[1:])
+        src = np.repeat(np.arange(n, dtype=prod.indices.dtype), np.diff(prod.indptr))
+        self.backward = Csr(rev_indptr, src[order], w_small[order])
+        del order, src
+        max_w = int(self.forward.distinct[-1]) if len(w) else 1
+        self.upper = max(1, n * max_w)  # no minimum segment is longer (a simple path)
+        self.max_steps = max_steps  # buckets over all searches: the work limit
+        self.steps = 0
+        self.searches = 0
+        self.probes = 0
+
+    def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
+        self.searches += 1
+        return Dial(graph, self.stop_index, self.ns, self.accepting if flagged else None, bound, keep_pred)
+
+    def _count(self, d: Dial, before: int) -> None:
+        self.steps += d.steps - before
+        if self.steps > self.max_steps:
+            raise ResourceLimit(f"explicit engine: the fixpoint searches passed {self.max_steps} cost buckets")
+
+    # -- the decision procedure -----------------------------------------------------------
+    def pre(self, targets: np.ndarray, tau: int) -> Dial:
+        """One backward search, with the F flag, from the S-indices ``targets`` (mask), bounded by τ."""
+        d = self._dial(self.backward, True, tau)
+        d.seed(self.s_vertices[targets])
+        d.run()
+        self._count(d, 0)
+        return d
+
+    def reach(self, seeds: np.ndarray, within: np.ndarray, tau: int,
+              stop_at: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Return μY. seeds ∪ (Pre_τ(Y) ∩ within) as a mask and each state's round (-1 outside).
+
+        ``stop_at`` (a mask): return as soon as one of its states has joined (the probe's answer
+        is known then; its ranks are exact as far as they go).
+        """
+        rank = np.full(self.ns, -1, dtype=np.int64)
+        rank[seeds] = 0
+        y = seeds.copy()
+        new = seeds
+        d = self._dial(self.backward, False, tau)
+        r = 0
+        while new.any():
+            if stop_at is not None and (y & stop_at).any():
+                break
+            before = d.steps
+            d.seed(self.s_vertices[new])
+            d.run()
+            self._count(d, before)
+            r += 1
+            new = within & ~y & (d.hit_cost(False) <= tau)
+            rank[new] = r
+            y |= new
+        return y, rank
+
+    def fair(self, tau: int, start: np.ndarray | None = None) -> Fair:
+        """Return W(τ), iterating down from ``start`` (a superset of it; default every S-state)."""
+        z = np.ones(self.ns, dtype=bool) if start is None else start.copy()
+        while True:
+            if not z.any():
+                return Fair(tau, z, np.full(self.ns, -1, dtype=np.int64))
+            f_edge = z & (self.pre(z, tau).hit_cost(True) <= tau)
+            y, rank = self.reach(f_edge, z, tau)
+            if (y == z).all():
+                return Fair(tau, z, rank)
+            z = y
+
+    def least(self, holds: Callable[[int, Any], Any], lower: int) -> tuple[int, Any]:
+        """Return (τ, data) for the least integer τ ≥ ``lower`` where ``holds(τ, warm)`` is not None.
+
+        ``warm`` is the data of the least holding τ found so far (or None). Doubling, then
+        bisection between the last failing and the first holding τ; ``Infeasible`` past ``upper``.
+        """
+        tau = max(lower, int(self.forward.least), 1)
+        failed = lower - 1
+        while True:
+            self.probes += 1
+            data = holds(tau, None)
+            if data is not None:
+                break
+            failed = tau
+            if tau >= self.upper:
+                raise Infeasible()
+            tau = min(2 * tau, self.upper)
+        hi, data_hi = tau, data
+        while hi - failed > 1:
+            mid = (hi + failed) // 2
+            self.probes += 1
+            data = holds(mid, data_hi)
+            if data is None:
+                failed = mid
+            else:
+                hi, data_hi = mid, data
+        return hi, data_hi
+
+    # -- the witness ------------------------------------------------------------------------
+    def segment(self, a: int, tau: int, targets: np.ndarray, through_f: bool) -> list[int]:
+        """Return a least-cost segment ≤ τ from S-index ``a`` into the mask ``targets`` (meeting F if asked)."""
+        d = self._dial(self.forward, through_f, tau, keep_pred=True)
+        d.seed(self.s_vertices[a : a + 1])
+        d.run()
+        self._count(d, 0)
+        cost = np.where(targets, d.hit_cost(through_f), INF)
+        b = int(np.argmin(cost))
+        if cost[b] > tau:
+            raise RuntimeError(f"internal error: no segment ≤ {tau} from S-state {a} into its target set")
+        return d.path_to_hit(b, through_f, self.s_vertices)
+
+    def walk(self, a: int, fair: Fair, lead_in: Fair | None = None, lead_tau: int = 0) -> Walk:
+        """Walk from S-index ``a`` as the module docstring says, into a cycle of ``fair``.
+
+        With ``lead_in`` (ranks towards W(τ*) in H_b, ``lead_tau`` = b), first descend its ranks
+        to a state of ``fair.w``, by segments ≤ b.
+        """
+        lead: list[list[int]] = []
+        if lead_in is not None:
+            while not fair.w[a]:
+                seg = self.segment(a, lead_tau, (lead_in.rank >= 0) & (lead_in.rank < lead_in.rank[a]), False)
+                lead.append(seg)
+                a = int(self.stop_index[seg[-1]])
+        seen: dict[int, int] = {}
+        segs: list[list[int]] = []
+        while a not in seen:
+            seen[a] = len(segs)
+            r = int(fair.rank[a])
+            if r == 0:
+                seg = self.segment(a, fair.tau, fair.w, True)
+            else:
+                seg = self.segment(a, fair.tau, (fair.rank >= 0) & (fair.rank < r), False)
+            segs.append(seg)
+            a = int(self.stop_index[seg[-1]])
+        k = seen[a]
+        return Walk(lead + segs[:k], segs[k:])

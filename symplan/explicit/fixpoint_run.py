@@ -1,0 +1,132 @@
+"""An optimal run for C, C′ or lex by the fixpoint decision procedure (``fixpoint``): a lasso of product vertices.
+
+The optimum is the least τ of ``fixpoint``'s docstring for the cost mode; the lasso is assembled
+from its witness walk as ``optimal_run`` assembles the pair table's: for C a cheapest prefix to
+the nearest state of the cycle (the prefix is free), for C′ and lex the free path to the first
+π-visit, then the walk's lead-in segments, then its cycle.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import time
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..errors import Infeasible
+from .exact import preference_floats
+from .fixpoint import Fair, FixpointSearch, Walk
+from .product import Product
+from .shortest_paths import path_to, shortest_path_tree
+
+__all__ = ["plan", "applies"]
+
+
+def applies(prod: Product) -> bool:
+    """Tell whether the fixpoint search is exact here: int64 weights and segment costs within its range."""
+    w = prod.weights
+    if w.dtype == object:
+        return False
+    return not len(w) or prod.num_vertices * int(w.max()) < 2**60
+
+
+def _first_visits(prod: Product, fs: FixpointSearch) -> tuple[np.ndarray, np.ndarray, Callable[[int], list[int]]]:
+    """Return the S-indices a run can first meet (mask), the time to get there, and a lead-path maker."""
+    init = prod.initial
+    start = np.zeros(fs.ns, dtype=bool)
+    cost = np.full(fs.ns, np.inf)
+    if prod.pi[init].all():  # the initial states share q0: all of them carry π or none does
+        start[fs.stop_index[init]] = True
+        cost[fs.stop_index[init]] = 0
+        return start, cost, lambda s: [int(fs.s_vertices[s])]
+    n = prod.num_vertices
+    # the product with the edges out of S removed: a path to an S-state then avoids S inside
+    deg = np.where(prod.pi, 0, np.diff(prod.indptr))
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(deg, out=indptr[1:])
+    keep = np.repeat(~prod.pi, np.diff(prod.indptr))
+    g = sp.csr_matrix((preference_floats(prod.weights[keep]), prod.indices[keep], indptr), shape=(n, n))
+    dist, pred = shortest_path_tree(g, init)
+    d = dist[fs.s_vertices]
+    start = np.isfinite(d)
+    return start, np.where(start, d, np.inf), lambda s: path_to(pred, int(fs.s_vertices[s]))
+
+
+def _vertices(segments: list[list[int]]) -> list[int]:
+    out: list[int] = []
+    for seg in segments:
+        out.extend(seg[:-1])  # a segment's last state is the next one's first
+    return out
+
+
+def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str, Any]]:
+    """Return (prefix, cycle, optimum, statistics): the lasso as product vertices, optimum in weight units.
+
+    Raises ``Infeasible`` when no accepting run passes π infinitely often.
+    """
+    clock = time.perf_counter()
+    fs = FixpointSearch(prod)
+    seconds: dict[str, float] = {}
+
+    def lap(phase: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        seconds[phase] = now - clock
+        clock = now
+
+    def fair_cycle_exists(tau: int, warm: Fair | None) -> Fair | None:
+        w = fs.fair(tau, None if warm is None else warm.w)
+        return w if w.w.any() else None
+
+    if cost == "suffix":
+        tau, fair = fs.least(fair_cycle_exists, 0)
+        lap("search")
+        a = int(np.flatnonzero(fair.rank == 0)[0])
+        cycle = _vertices(fs.walk(a, fair).cycle)
+        dist, pred = shortest_path_tree(_plain(prod), prod.initial)
+        j = int(np.argmin(dist[cycle]))  # nearest cycle state, first on the cycle among equals
+        prefix = path_to(pred, cycle[j])[:-1]
+        lap("witness")
+        return prefix, cycle[j:] + cycle[:j], tau, _stats(fs, seconds)
+
+    start, start_cost, lead = _first_visits(prod, fs)
+    if not start.any():
+        raise Infeasible()
+    if cost == "run":
+        def first_visit_in_fair(b: int, warm: Fair | None) -> Fair | None:
+            w = fs.fair(b, None if warm is None else warm.w)
+            return w if (w.w & start).any() else None
+
+        b, fair = fs.least(first_visit_in_fair, 0)
+        lap("search")
+        s0 = int(np.argmin(np.where(start & fair.w, start_cost, np.inf)))
+        walk: Walk = fs.walk(s0, fair)
+    else:
+        tau, star = fs.least(fair_cycle_exists, 0)
+        everything = np.ones(fs.ns, dtype=bool)
+
+        def first_visit_reaches(b: int, warm: Any) -> Fair | None:
+            y, rank = fs.reach(star.w, everything, b, stop_at=start)
+            return Fair(b, y, rank) if (y & start).any() else None
+
+        b, towards = fs.least(first_visit_reaches, tau)
+        lap("search")
+        s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
+        walk = fs.walk(s0, star, lead_in=towards, lead_tau=b)
+    prefix = lead(s0)[:-1] + _vertices(walk.lead)
+    lap("witness")
+    return prefix, _vertices(walk.cycle), b, _stats(fs, seconds)
+
+
+def _stats(fs: FixpointSearch, seconds: dict[str, float]) -> dict[str, Any]:
+    return {"pi_states": fs.ns, "probes": fs.probes, "searches": fs.searches, "cost_buckets": fs.steps,
+            "seconds": seconds}
+
+
+def _plain(prod: Product) -> sp.csr_matrix:
+    n = prod.num_vertices
+    # only for the prefix, which is free in this cost mode: a float stand-in ranks it well enough
+    return sp.csr_matrix((preference_floats(prod.weights), prod.indices, prod.indptr), shape=(n, n))
