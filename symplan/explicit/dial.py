@@ -50,10 +50,12 @@ class Dial:
     """The search of the module docstring; ``hits`` holds, per stop index and flag, the least cost found."""
 
     def __init__(self, graph: Csr, stop_index: np.ndarray, num_stops: int, accepting: np.ndarray | None,
-                 bound: int, keep_pred: bool = False) -> None:
+                 bound: int, keep_pred: bool = False, stamp: np.ndarray | None = None) -> None:
         self.g, self.stop_index, self.acc, self.bound = graph, stop_index, accepting, int(bound)
         self.keep_pred = keep_pred
         self.best = np.full(2 * graph.n, INF, dtype=np.int64)
+        # scratch for deduplication, any content: a caller may share one between searches
+        self.stamp = np.empty(2 * graph.n, dtype=np.int32) if stamp is None else stamp
         self.hits = np.full(2 * num_stops, INF, dtype=np.int64)
         self.pending: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray | None]]] = {}
         self.heap: list[int] = []
@@ -87,21 +89,19 @@ class Dial:
             costs = np.concatenate([c[1] for c in chunks])
             parents = np.concatenate([c[2] for c in chunks]) if self.keep_pred else None  # type: ignore[misc]
             del chunks
-            # one entry per label, its cheapest (a bucket of width 1 has one cost)
-            if width > 1:
-                order = np.lexsort((costs, labels))
-                labels, costs = labels[order], costs[order]
-                first = np.ones(len(labels), dtype=bool)
-                np.not_equal(labels[1:], labels[:-1], out=first[1:])
-                labels, costs = labels[first], costs[first]
-                parents = parents[order][first] if parents is not None else None
-            elif parents is not None:
-                first_at = first_of_each(labels)
-                labels, costs, parents = labels[first_at], costs[first_at], parents[first_at]
-            else:
-                labels = unique_sorted(labels)
+            if width == 1:  # one cost per bucket
                 costs = np.full(len(labels), key, dtype=np.int64)
             keep = costs < self.best[labels]
+            labels, costs = labels[keep], costs[keep]
+            parents = parents[keep] if parents is not None else None
+            if width > 1 and len(labels):  # the cheapest entry of each label
+                np.minimum.at(self.best, labels, costs)
+                keep = costs == self.best[labels]
+                labels, costs = labels[keep], costs[keep]
+                parents = parents[keep] if parents is not None else None
+            # one entry per label: the position written last wins, the others drop (no sort)
+            self.stamp[labels] = np.arange(len(labels), dtype=np.int32)
+            keep = self.stamp[labels] == np.arange(len(labels), dtype=np.int32)
             labels, costs = labels[keep], costs[keep]
             parents = parents[keep] if parents is not None else None
             if self.acc is not None and len(labels):
@@ -141,13 +141,16 @@ class Dial:
         new = 2 * u[free] + nf[free]
         nc = nc[free]
         par = labels[rows[free]] if self.keep_pred else None
-        bucket = nc // g.least
-        if not len(bucket):
+        if not len(nc):
             return
-        lo, hi = int(bucket.min()), int(bucket.max())
-        if lo == hi:
-            groups = [(lo, slice(None))]
+        lo, hi = int(nc.min()), int(nc.max())
+        groups: list[tuple[int, np.ndarray | slice]]
+        if hi // g.least == lo // g.least:
+            groups = [(lo // g.least, slice(None))]
+        elif hi - lo < 16 and g.least == 1:  # few costs (road grids): one mask each, no sort
+            groups = [(c, nc == c) for c in range(lo, hi + 1)]
         else:
+            bucket = nc // g.least
             order = np.argsort(bucket, kind="stable")
             bucket, new, nc = bucket[order], new[order], nc[order]
             par = par[order] if par is not None else None
@@ -157,6 +160,8 @@ class Dial:
             groups = [(int(bucket[a]), slice(int(a), int(b))) for a, b in zip(starts, ends)]
         for key, part in groups:
             chunk = (new[part], nc[part], par[part] if par is not None else None)
+            if not len(chunk[0]):
+                continue
             slot = self.pending.get(key)
             if slot is None:
                 self.pending[key] = [chunk]

@@ -20,7 +20,7 @@ The three cost modes, as in ``optimal_run``'s docstring (Start = the first π-vi
     lex     τ* as for suffix, then min{b ≥ τ* : Start ∩ μY. (W(τ*) ∪ Pre_b(Y)) ≠ ∅}
 
 each monotone in its parameter, so the least one is found over the integers: doubling from
-the least weight (or τ*), then bisection, never beyond ``upper`` (a minimum segment is a simple
+the least F-segment (one search: every fair cycle has one; or τ*), then bisection, never beyond ``upper`` (a minimum segment is a simple
 path: at most |V| vertices of at most the largest weight). A probe below a holding τ starts its
 ν-iteration from W(τ) (W is monotone in τ).
 
@@ -56,10 +56,15 @@ class Fair:
 
 @dataclass
 class Walk:
-    """A plan on S-states: ``lead`` segments (product vertices each, S-state to S-state) then ``cycle`` ones."""
+    """A plan on S-states: ``lead`` segments (product vertices each, S-state to S-state) then ``cycle`` ones.
+
+    ``lead_cost`` and ``cycle_cost`` are the largest segment costs of each part (0 when empty).
+    """
 
     lead: list[list[int]]
     cycle: list[list[int]]
+    lead_cost: int
+    cycle_cost: int
 
 
 class FixpointSearch:
@@ -108,6 +113,14 @@ class FixpointSearch:
         self._count(d, 0)
         return d
 
+    def least_f_segment(self) -> int:
+        """Return the least cost of a segment that meets F (every fair cycle has one): a lower bound."""
+        every = np.ones(self.ns, dtype=bool)
+        cost = int(self.pre(every, self.upper).hit_cost(True).min()) if self.ns else INF
+        if cost >= INF:
+            raise Infeasible()
+        return cost
+
     def reach(self, seeds: np.ndarray, within: np.ndarray, tau: int,
               stop_at: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Return μY. seeds ∪ (Pre_τ(Y) ∩ within) as a mask and each state's round (-1 outside).
@@ -146,11 +159,14 @@ class FixpointSearch:
                 return Fair(tau, z, rank)
             z = y
 
-    def least(self, holds: Callable[[int, Any], Any], lower: int) -> tuple[int, Any]:
+    def least(self, holds: Callable[[int, Any], Any], lower: int,
+              bound_of: Callable[[Any], int] | None = None) -> tuple[int, Any]:
         """Return (τ, data) for the least integer τ ≥ ``lower`` where ``holds(τ, warm)`` is not None.
 
         ``warm`` is the data of the least holding τ found so far (or None). Doubling, then
         bisection between the last failing and the first holding τ; ``Infeasible`` past ``upper``.
+        ``bound_of(data)``, when given, returns the cost of a plan that the data of a holding τ
+        proves (a witness walk: at most τ), which bounds the answer: bisection starts below it.
         """
         tau = max(lower, int(self.forward.least), 1)
         failed = lower - 1
@@ -164,6 +180,8 @@ class FixpointSearch:
                 raise Infeasible()
             tau = min(2 * tau, self.upper)
         hi, data_hi = tau, data
+        if bound_of is not None:
+            hi = max(failed + 1, min(hi, bound_of(data)))
         while hi - failed > 1:
             mid = (hi + failed) // 2
             self.probes += 1
@@ -172,10 +190,15 @@ class FixpointSearch:
                 failed = mid
             else:
                 hi, data_hi = mid, data
+        if data_hi.tau != hi:  # the bound came from a plan, not from a probe at it
+            self.probes += 1
+            data_hi = holds(hi, data_hi)
+            if data_hi is None:
+                raise RuntimeError(f"internal error: the plan of cost {hi} does not pass its own probe")
         return hi, data_hi
 
     # -- the witness ------------------------------------------------------------------------
-    def segment(self, a: int, tau: int, targets: np.ndarray, through_f: bool) -> list[int]:
+    def segment(self, a: int, tau: int, targets: np.ndarray, through_f: bool) -> tuple[list[int], int]:
         """Return a least-cost segment ≤ τ from S-index ``a`` into the mask ``targets`` (meeting F if asked)."""
         d = self._dial(self.forward, through_f, tau, keep_pred=True)
         d.seed(self.s_vertices[a : a + 1])
@@ -185,7 +208,7 @@ class FixpointSearch:
         b = int(np.argmin(cost))
         if cost[b] > tau:
             raise RuntimeError(f"internal error: no segment ≤ {tau} from S-state {a} into its target set")
-        return d.path_to_hit(b, through_f, self.s_vertices)
+        return d.path_to_hit(b, through_f, self.s_vertices), int(cost[b])
 
     def walk(self, a: int, fair: Fair, lead_in: Fair | None = None, lead_tau: int = 0) -> Walk:
         """Walk from S-index ``a`` as the module docstring says, into a cycle of ``fair``.
@@ -194,21 +217,25 @@ class FixpointSearch:
         to a state of ``fair.w``, by segments ≤ b.
         """
         lead: list[list[int]] = []
+        costs: list[int] = []
         if lead_in is not None:
             while not fair.w[a]:
-                seg = self.segment(a, lead_tau, (lead_in.rank >= 0) & (lead_in.rank < lead_in.rank[a]), False)
+                seg, c = self.segment(a, lead_tau, (lead_in.rank >= 0) & (lead_in.rank < lead_in.rank[a]), False)
                 lead.append(seg)
+                costs.append(c)
                 a = int(self.stop_index[seg[-1]])
         seen: dict[int, int] = {}
         segs: list[list[int]] = []
         while a not in seen:
-            seen[a] = len(segs)
+            seen[a] = len(lead) + len(segs)
             r = int(fair.rank[a])
             if r == 0:
-                seg = self.segment(a, fair.tau, fair.w, True)
+                seg, c = self.segment(a, fair.tau, fair.w, True)
             else:
-                seg = self.segment(a, fair.tau, (fair.rank >= 0) & (fair.rank < r), False)
+                seg, c = self.segment(a, fair.tau, (fair.rank >= 0) & (fair.rank < r), False)
             segs.append(seg)
+            costs.append(c)
             a = int(self.stop_index[seg[-1]])
         k = seen[a]
-        return Walk(lead + segs[:k], segs[k:])
+        every = lead + segs
+        return Walk(every[:k], every[k:], max(costs[:k], default=0), max(costs[k:]))

@@ -81,8 +81,12 @@ def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str,
         w = fs.fair(tau, None if warm is None else warm.w)
         return w if w.w.any() else None
 
+    def suffix_bound(fair: Fair) -> int:  # C of one fair cycle of W(τ)
+        return fs.walk(int(np.flatnonzero(fair.rank == 0)[0]), fair).cycle_cost
+
+    floor = fs.least_f_segment()  # no C or C′ below it
     if cost == "suffix":
-        tau, fair = fs.least(fair_cycle_exists, 0)
+        tau, fair = fs.least(fair_cycle_exists, floor, suffix_bound)
         lap("search")
         a = int(np.flatnonzero(fair.rank == 0)[0])
         cycle = _vertices(fs.walk(a, fair).cycle)
@@ -100,19 +104,28 @@ def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str,
             w = fs.fair(b, None if warm is None else warm.w)
             return w if (w.w & start).any() else None
 
-        b, fair = fs.least(first_visit_in_fair, 0)
+        def run_bound(fair: Fair) -> int:  # C′ of one plan from a first π-visit in W(b)
+            walk = fs.walk(int(np.argmin(np.where(start & fair.w, start_cost, np.inf))), fair)
+            return max(walk.lead_cost, walk.cycle_cost)
+
+        b, fair = fs.least(first_visit_in_fair, floor, run_bound)
         lap("search")
         s0 = int(np.argmin(np.where(start & fair.w, start_cost, np.inf)))
         walk: Walk = fs.walk(s0, fair)
     else:
-        tau, star = fs.least(fair_cycle_exists, 0)
+        tau, star = fs.least(fair_cycle_exists, floor, suffix_bound)
         everything = np.ones(fs.ns, dtype=bool)
 
         def first_visit_reaches(b: int, warm: Any) -> Fair | None:
             y, rank = fs.reach(star.w, everything, b, stop_at=start)
             return Fair(b, y, rank) if (y & start).any() else None
 
-        b, towards = fs.least(first_visit_reaches, tau)
+        def lex_bound(towards: Fair) -> int:  # C′ of one plan into W(τ*) from a first π-visit
+            s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
+            walk = fs.walk(s0, star, lead_in=towards, lead_tau=towards.tau)
+            return max(walk.lead_cost, walk.cycle_cost)
+
+        b, towards = fs.least(first_visit_reaches, tau, lex_bound)
         lap("search")
         s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
         walk = fs.walk(s0, star, lead_in=towards, lead_tau=b)
