@@ -57,7 +57,7 @@ class Dial:
         # scratch for deduplication, any content: a caller may share one between searches
         self.stamp = np.empty(2 * graph.n, dtype=np.int32) if stamp is None else stamp
         self.hits = np.full(2 * num_stops, INF, dtype=np.int64)
-        self.pending: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray | None]]] = {}
+        self.pending: dict[int, list[tuple[np.ndarray, np.ndarray | None, np.ndarray | None]]] = {}
         self.heap: list[int] = []
         # (labels, parent labels) settled, and (hit keys, parents, costs): only with keep_pred
         self.settled: list[tuple[np.ndarray, np.ndarray]] = []
@@ -85,12 +85,13 @@ class Dial:
         while self.heap:
             key = heapq.heappop(self.heap)
             chunks = self.pending.pop(key)
-            labels = np.concatenate([c[0] for c in chunks])
-            costs = np.concatenate([c[1] for c in chunks])
-            parents = np.concatenate([c[2] for c in chunks]) if self.keep_pred else None  # type: ignore[misc]
-            del chunks
+            labels = chunks[0][0] if len(chunks) == 1 else np.concatenate([c[0] for c in chunks])
             if width == 1:  # one cost per bucket
                 costs = np.full(len(labels), key, dtype=np.int64)
+            else:
+                costs = np.concatenate([c[1] for c in chunks])  # type: ignore[misc]
+            parents = np.concatenate([c[2] for c in chunks]) if self.keep_pred else None  # type: ignore[misc]
+            del chunks
             keep = costs < self.best[labels]
             labels, costs = labels[keep], costs[keep]
             parents = parents[keep] if parents is not None else None
@@ -125,32 +126,35 @@ class Dial:
         rows, e = expand_rows(g.indptr[v], g.deg[v])
         nc = costs[rows] + g.weight[e]
         keep = nc <= self.bound
-        rows, e, nc = rows[keep], e[keep], nc[keep]
-        u = g.nbr[e].astype(np.int64)
-        nf = labels[rows] & 1
+        if not keep.all():
+            rows, e, nc = rows[keep], e[keep], nc[keep]
+        u = g.nbr[e]
+        from_label = labels[rows]
+        nf = from_label & 1
         if self.acc is not None:
-            nf = nf | self.acc[u]
+            nf |= self.acc[u]
         si = self.stop_index[u]
         hit = si >= 0
         if hit.any():
             keys = 2 * si[hit].astype(np.int64) + nf[hit]
             np.minimum.at(self.hits, keys, nc[hit])
             if self.keep_pred:
-                self.hit_log.append((keys, labels[rows[hit]], nc[hit]))
-        free = ~hit
-        new = 2 * u[free] + nf[free]
-        nc = nc[free]
-        par = labels[rows[free]] if self.keep_pred else None
+                self.hit_log.append((keys, from_label[hit], nc[hit]))
+            free = ~hit
+            u, nf, nc, from_label = u[free], nf[free], nc[free], from_label[free]
         if not len(nc):
             return
+        new = 2 * u.astype(np.int64) + nf
+        par = from_label if self.keep_pred else None
         lo, hi = int(nc.min()), int(nc.max())
+        least = g.least
         groups: list[tuple[int, np.ndarray | slice]]
-        if hi // g.least == lo // g.least:
-            groups = [(lo // g.least, slice(None))]
-        elif hi - lo < 16 and g.least == 1:  # few costs (road grids): one mask each, no sort
+        if hi // least == lo // least:
+            groups = [(lo // least, slice(None))]
+        elif hi - lo < 16 and least == 1:  # few costs (road grids): one mask each, no sort
             groups = [(c, nc == c) for c in range(lo, hi + 1)]
         else:
-            bucket = nc // g.least
+            bucket = nc // least
             order = np.argsort(bucket, kind="stable")
             bucket, new, nc = bucket[order], new[order], nc[order]
             par = par[order] if par is not None else None
@@ -159,9 +163,11 @@ class Dial:
             ends = np.concatenate([cut, [len(bucket)]])
             groups = [(int(bucket[a]), slice(int(a), int(b))) for a, b in zip(starts, ends)]
         for key, part in groups:
-            chunk = (new[part], nc[part], par[part] if par is not None else None)
-            if not len(chunk[0]):
+            part_labels = new[part]
+            if not len(part_labels):
                 continue
+            # a bucket of width 1 has one cost, its key: no costs kept
+            chunk = (part_labels, nc[part] if least > 1 else None, par[part] if par is not None else None)
             slot = self.pending.get(key)
             if slot is None:
                 self.pending[key] = [chunk]
