@@ -94,6 +94,8 @@ class FixpointSearch:
         self.steps = 0
         self.searches = 0
         self.probes = 0
+        self.horizon = 0  # searches run at least this far (``_search``)
+        self._cache: dict[tuple[bool, bytes], tuple[int, np.ndarray]] = {}
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
@@ -105,18 +107,33 @@ class FixpointSearch:
             raise ResourceLimit(f"explicit engine: the fixpoint searches passed {self.max_steps} cost buckets")
 
     # -- the decision procedure -----------------------------------------------------------
-    def pre(self, targets: np.ndarray, tau: int) -> Dial:
-        """One backward search, with the F flag, from the S-indices ``targets`` (mask), bounded by τ."""
-        d = self._dial(self.backward, True, tau)
+    def _search(self, targets: np.ndarray, tau: int, flagged: bool) -> np.ndarray:
+        """Return the hit costs (``Dial.hits``) of a backward search from ``targets``, valid up to τ.
+
+        Probes ask the same question again at other τ: the first outer iteration of every probe
+        that starts from all S-states, or from the same warm start, searches from the same
+        targets. A search bounded by B answers every τ ≤ B exactly (costs ≤ τ are a prefix of
+        costs ≤ B), so the last few are kept (their hit costs only, 2·|S| integers each) and run
+        up to ``horizon`` (the top of the bisection interval) when that is further.
+        """
+        key = (flagged, targets.tobytes())
+        known = self._cache.get(key)
+        if known is not None and known[0] >= tau:
+            return known[1]
+        bound = max(tau, self.horizon)
+        d = self._dial(self.backward, flagged, bound)
         d.seed(self.s_vertices[targets])
         d.run()
         self._count(d, 0)
-        return d
+        self._cache[key] = (bound, d.hits)
+        while len(self._cache) > 8:
+            del self._cache[next(iter(self._cache))]
+        return d.hits
 
     def least_f_segment(self) -> int:
         """Return the least cost of a segment that meets F (every fair cycle has one): a lower bound."""
         every = np.ones(self.ns, dtype=bool)
-        cost = int(self.pre(every, self.upper).hit_cost(True).min()) if self.ns else INF
+        cost = int(self._search(every, self.upper, True)[1::2].min()) if self.ns else INF
         if cost >= INF:
             raise Infeasible()
         return cost
@@ -126,23 +143,34 @@ class FixpointSearch:
         """Return μY. seeds ∪ (Pre_τ(Y) ∩ within) as a mask and each state's round (-1 outside).
 
         ``stop_at`` (a mask): return as soon as one of its states has joined (the probe's answer
-        is known then; its ranks are exact as far as they go).
+        is known then; its ranks are exact as far as they go). The first round (from ``seeds``)
+        may come from ``_search``'s cache; later ones are one resumed search.
         """
         rank = np.full(self.ns, -1, dtype=np.int64)
         rank[seeds] = 0
         y = seeds.copy()
-        new = seeds
-        d = self._dial(self.backward, False, tau)
+        if not seeds.any():
+            return y, rank
+        first = self._search(seeds, tau, False)
+        into = np.minimum(first[0::2], first[1::2])
+        d: Dial | None = None
         r = 0
-        while new.any():
+        new = seeds
+        while True:
             if stop_at is not None and (y & stop_at).any():
                 break
-            before = d.steps
-            d.seed(self.s_vertices[new])
-            d.run()
-            self._count(d, before)
+            if r > 0:
+                if d is None:
+                    d = self._dial(self.backward, False, tau)
+                before = d.steps
+                d.seed(self.s_vertices[new])
+                d.run()
+                self._count(d, before)
+                into = np.minimum(into, d.hit_cost(False))
             r += 1
-            new = within & ~y & (d.hit_cost(False) <= tau)
+            new = within & ~y & (into <= tau)
+            if not new.any():
+                break
             rank[new] = r
             y |= new
         return y, rank
@@ -153,7 +181,7 @@ class FixpointSearch:
         while True:
             if not z.any():
                 return Fair(tau, z, np.full(self.ns, -1, dtype=np.int64))
-            f_edge = z & (self.pre(z, tau).hit_cost(True) <= tau)
+            f_edge = z & (self._search(z, tau, True)[1::2] <= tau)
             y, rank = self.reach(f_edge, z, tau)
             if (y == z).all():
                 return Fair(tau, z, rank)
@@ -182,6 +210,7 @@ class FixpointSearch:
         hi, data_hi = tau, data
         if bound_of is not None:
             hi = max(failed + 1, min(hi, bound_of(data)))
+        self.horizon = hi
         while hi - failed > 1:
             mid = (hi + failed) // 2
             self.probes += 1
@@ -195,6 +224,7 @@ class FixpointSearch:
             data_hi = holds(hi, data_hi)
             if data_hi is None:
                 raise RuntimeError(f"internal error: the plan of cost {hi} does not pass its own probe")
+        self.horizon = 0
         return hi, data_hi
 
     # -- the witness ------------------------------------------------------------------------
