@@ -25,7 +25,7 @@ import heapq
 
 import numpy as np
 
-from .arrays import expand_rows, first_of_each, unique_sorted
+from .arrays import expand_rows, unique_sorted
 
 __all__ = ["Csr", "Dial", "INF"]
 
@@ -79,18 +79,23 @@ class Dial:
                 self.settled.append((labels[free], np.full(int(free.sum()), -1, dtype=np.int64)))
         self._expand(labels, np.zeros(len(v), dtype=np.int64))
 
-    def run(self) -> None:
-        """Settle every label of cost ≤ ``bound`` that the seeds so far lead to."""
+    def run(self, nearest: bool = False) -> None:
+        """Settle every label of cost ≤ ``bound`` that the seeds so far lead to.
+
+        ``nearest``: stop once the cheapest hit is known (every later one costs more than the
+        bucket being settled, and that bucket's own hits cost more than it).
+        """
         width = self.g.least
         while self.heap:
+            if nearest and int(self.hits.min()) <= self.heap[0] * width:
+                return
             key = heapq.heappop(self.heap)
             chunks = self.pending.pop(key)
             labels = chunks[0][0] if len(chunks) == 1 else np.concatenate([c[0] for c in chunks])
-            if width == 1:  # one cost per bucket
-                costs = np.full(len(labels), key, dtype=np.int64)
-            else:
-                costs = np.concatenate([c[1] for c in chunks])  # type: ignore[misc]
-            parents = np.concatenate([c[2] for c in chunks]) if self.keep_pred else None  # type: ignore[misc]
+            # a bucket of width 1 has one cost, its key
+            costs = (np.full(len(labels), key, dtype=np.int64) if width == 1
+                     else np.concatenate([c[1] for c in chunks]))
+            parents = np.concatenate([c[2] for c in chunks]) if self.keep_pred else None
             del chunks
             keep = costs < self.best[labels]
             labels, costs = labels[keep], costs[keep]

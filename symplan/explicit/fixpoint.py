@@ -20,8 +20,9 @@ The three cost modes, as in ``optimal_run``'s docstring (Start = the first π-vi
     lex     τ* as for suffix, then min{b ≥ τ* : Start ∩ μY. (W(τ*) ∪ Pre_b(Y)) ≠ ∅}
 
 each monotone in its parameter, so the least one is found over the integers: doubling from
-the least F-segment (one search: every fair cycle has one; or τ*), then bisection, never beyond ``upper`` (a minimum segment is a simple
-path: at most |V| vertices of at most the largest weight). A probe below a holding τ starts its
+the least F-segment (one search: every fair cycle has one; or from τ*), then bisection, never
+beyond ``upper`` (a minimum segment is a simple path: at most |V| vertices of at most the
+largest weight). A probe below a holding τ starts its
 ν-iteration from W(τ) (W is monotone in τ).
 
 Witness: from a state of W(τ), follow rank-decreasing segments and, at rank 0, an F-edge into
@@ -239,6 +240,31 @@ class FixpointSearch:
         if cost[b] > tau:
             raise RuntimeError(f"internal error: no segment ≤ {tau} from S-state {a} into its target set")
         return d.path_to_hit(b, through_f, self.s_vertices), int(cost[b])
+
+    def nearest(self, sources: np.ndarray, vertices: list[int]) -> tuple[list[int], int]:
+        """Return a cheapest path from ``sources`` to one of ``vertices`` (no stop at S) and its position there.
+
+        Ties go to the earliest position in ``vertices``; a source among them is its own path.
+        """
+        k = len(vertices)
+        at = np.asarray(vertices, dtype=np.int64)
+        order = np.argsort(at[::-1], kind="stable")  # the first position of each vertex wins
+        first = (k - 1 - order)[np.r_[True, np.diff(at[::-1][order]) != 0]]
+        own = np.flatnonzero(np.isin(at, np.asarray(sources)))
+        if len(own):
+            return [int(at[own[0]])], int(own[0])
+        stop = np.full(self.n, -1, dtype=np.int64)
+        stop[at[first]] = first
+        self.searches += 1
+        d = Dial(self.forward, stop, k, None, self.upper, keep_pred=True)
+        d.seed(np.asarray(sources, dtype=np.int64))
+        d.run(nearest=True)
+        self._count(d, 0)
+        cost = d.hit_cost(False)
+        j = int(np.argmin(cost))
+        if cost[j] >= INF:
+            raise RuntimeError("internal error: the cycle is not reachable from the initial states")
+        return d.path_to_hit(j, False, at), j
 
     def walk(self, a: int, fair: Fair, lead_in: Fair | None = None, lead_tau: int = 0) -> Walk:
         """Walk from S-index ``a`` as the module docstring says, into a cycle of ``fair``.

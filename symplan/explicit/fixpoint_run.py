@@ -90,9 +90,8 @@ def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str,
         lap("search")
         a = int(np.flatnonzero(fair.rank == 0)[0])
         cycle = _vertices(fs.walk(a, fair).cycle)
-        dist, pred = shortest_path_tree(_plain(prod), prod.initial)
-        j = int(np.argmin(dist[cycle]))  # nearest cycle state, first on the cycle among equals
-        prefix = path_to(pred, cycle[j])[:-1]
+        path, j = fs.nearest(prod.initial, cycle)  # nearest cycle state, first on the cycle among equals
+        prefix = path[:-1]
         lap("witness")
         return prefix, cycle[j:] + cycle[:j], tau, _stats(fs, seconds)
 
@@ -138,8 +137,3 @@ def _stats(fs: FixpointSearch, seconds: dict[str, float]) -> dict[str, Any]:
     return {"pi_states": fs.ns, "probes": fs.probes, "searches": fs.searches, "cost_buckets": fs.steps,
             "seconds": seconds}
 
-
-def _plain(prod: Product) -> sp.csr_matrix:
-    n = prod.num_vertices
-    # only for the prefix, which is free in this cost mode: a float stand-in ranks it well enough
-    return sp.csr_matrix((preference_floats(prod.weights), prod.indices, prod.indptr), shape=(n, n))
