@@ -245,6 +245,9 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     unknown = set(options) - _OPTIONS
     if unknown:
         raise TypeError(f"unknown option(s) for the explicit engine: {', '.join(sorted(unknown))}")
+    method = options.get("method", "auto")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     seconds: dict[str, float] = {}
     t = time.perf_counter()
     prod = build_product(system, automaton, pi)
@@ -252,9 +255,6 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     if not _has_fair_cycle(prod):
         raise Infeasible()
 
-    method = options.get("method", "auto")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     if method == "auto":
         method = "fixpoint" if prefer_fixpoint(prod) else "pairs"
     if method == "fixpoint" and not fixpoint_run.applies(prod):

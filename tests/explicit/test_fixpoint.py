@@ -1,0 +1,118 @@
+"""The fixpoint decision procedure (``method="fixpoint"``) against brute force, the pair table and its own parts."""
+
+from __future__ import annotations
+
+import random
+
+import numpy as np
+import pytest
+from randomized import PIS, random_buchi, random_system
+
+from symplan.errors import Infeasible, ResourceLimit
+from symplan.explicit import solve
+from symplan.explicit.dial import INF
+from symplan.explicit.fixpoint import FixpointSearch
+from symplan.explicit.product import build_product
+from symplan.explicit.shortest_paths import SegmentGraph
+from tests.oracle import brute_force_costs, check_lasso
+
+MAX_LEN = 8
+N_CASES = 320
+KEY = {"suffix": lambda l: l.cost, "run": lambda l: l.cost_run, "lex": lambda l: (l.cost, l.cost_run)}
+
+
+def _solve(*args, **kw):
+    try:
+        return solve(*args, **kw)
+    except Infeasible:
+        return None
+
+
+@pytest.mark.parametrize("block", range(4))
+def test_fixpoint_matches_brute_force(block):
+    feasible = long_runs = 0
+    for seed in range(block * N_CASES // 4, (block + 1) * N_CASES // 4):
+        rng = random.Random(seed)
+        system, automaton, pi = random_system(rng, 2, 5, 3), random_buchi(rng), rng.choice(PIS)
+        brute = brute_force_costs(system, automaton, pi, MAX_LEN)
+        for mode in ("suffix", "run", "lex"):
+            lasso = _solve(system, automaton, pi, mode, method="fixpoint")
+            if lasso is None:
+                assert brute[mode] is None, f"seed {seed} {mode}: fixpoint infeasible, brute force {brute[mode]}"
+                continue
+            assert lasso.stats["method"] == "fixpoint"
+            feasible += mode == "suffix"
+            c, c_run = check_lasso(system, automaton, pi, lasso)
+            got = c if mode == "suffix" else c_run
+            if mode == "lex":
+                assert brute["suffix"] is None or c <= brute["suffix"], f"seed {seed} lex: C {c} > {brute['suffix']}"
+            if len(lasso.prefix) + len(lasso.suffix) <= MAX_LEN:
+                assert got == brute[mode], f"seed {seed} {mode}: fixpoint {got}, brute force {brute[mode]}"
+            else:
+                long_runs += 1
+                assert brute[mode] is None or got <= brute[mode], f"seed {seed} {mode}: {got} > {brute[mode]}"
+    assert long_runs <= 0.1 * 3 * N_CASES / 4
+    assert feasible >= 10
+
+
+@pytest.mark.parametrize("block", range(3))
+def test_fixpoint_matches_the_pair_table_on_larger_systems(block):
+    """20–120 states, up to 4 automaton states: long segments, many probes, several ν-iterations."""
+    compared = 0
+    for seed in range(block * 30, (block + 1) * 30):
+        rng = random.Random(1000 + seed)
+        system, automaton, pi = random_system(rng, 20, 120, 3), random_buchi(rng, 4), rng.choice(PIS)
+        for mode in ("suffix", "run", "lex"):
+            ref = _solve(system, automaton, pi, mode, method="pairs")
+            got = _solve(system, automaton, pi, mode, method="fixpoint")
+            assert (ref is None) == (got is None), f"seed {seed} {mode}"
+            if got is None:
+                continue
+            assert KEY[mode](got) == KEY[mode](ref), f"seed {seed} {mode}: fixpoint {KEY[mode](got)}, pairs {KEY[mode](ref)}"
+            check_lasso(system, automaton, pi, got)
+            compared += 1
+    assert compared >= 30
+
+
+def test_backward_search_gives_the_least_segment_into_the_targets():
+    """One backward search from a target set = the minimum over the pair table's segments into it."""
+    checked = 0
+    for seed in range(60):
+        rng = random.Random(seed)
+        system, automaton, pi = random_system(rng, 4, 30, 3), random_buchi(rng, 3), rng.choice(PIS)
+        prod = build_product(system, automaton, pi)
+        fs = FixpointSearch(prod)
+        if fs.ns == 0:
+            continue
+        seg = SegmentGraph(prod).segments()
+        targets = np.array([rng.random() < 0.5 for _ in range(fs.ns)])
+        tau = rng.randint(1, 20)
+        hits = fs._search(targets, tau, True)
+        for through_f, (a, b, c) in ((False, (seg.a0, seg.b0, seg.c0)), (True, (seg.a1, seg.b1, seg.c1))):
+            want = np.full(fs.ns, INF, dtype=np.int64)
+            into = targets[b] & (c <= tau)
+            np.minimum.at(want, a[into], c[into])
+            got = hits[1::2] if through_f else np.minimum(hits[0::2], hits[1::2])
+            got = np.where(got <= tau, got, INF)
+            assert (got == want).all(), f"seed {seed}, F {through_f}"
+        checked += 1
+    assert checked >= 30
+
+
+def test_the_searches_honour_their_work_limit():
+    rng = random.Random(7)
+    while True:
+        system, automaton, pi = random_system(rng, 30, 60, 3), random_buchi(rng), rng.choice(PIS)
+        prod = build_product(system, automaton, pi)
+        if prod.pi.any():
+            break
+    fs = FixpointSearch(prod, max_steps=1)
+    with pytest.raises(ResourceLimit):
+        fs.fair(10**6)
+
+
+def test_an_unknown_method_is_refused():
+    rng = random.Random(0)
+    system, automaton, pi = random_system(rng), random_buchi(rng), rng.choice(PIS)
+    with pytest.raises(ValueError, match="method"):
+        solve(system, automaton, pi, "suffix", method="bisect")
