@@ -8,10 +8,10 @@ testbed): the exact lengths are tenths of an inch, which makes the robots' arriv
 
 Prints a Markdown table: case, Büchi states, C of one robot, C of the team, their ratio, C′ of
 the team, its period, the team states and the team's planning seconds (translate + plan +
-verify, one run). The numbers are recorded in ``benchmarks/team.md``.
+verify, one run; wall and CPU). The numbers are recorded in ``benchmarks/team.md``.
 
     .venv/bin/python benchmarks/team_testbed.py [--step 10] [--robots 2] [--engine explicit]
-        [--cases A,B,...] [--cost suffix]
+        [--cases A,B,...] [--cost suffix] [--max-team-states N] [--method pairs|fixpoint]
 """
 
 from __future__ import annotations
@@ -44,7 +44,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--engine", default="explicit", choices=("explicit", "symbolic", "auto"))
     parser.add_argument("--cost", default="suffix", choices=("suffix", "run", "lex"))
     parser.add_argument("--cases", default="A,B,C,D,E,F,G")
+    parser.add_argument("--max-team-states", type=int, default=None,
+                        help="the explicit engine's limit on reachable team states (default: its own)")
+    parser.add_argument("--method", default=None, choices=("pairs", "fixpoint"),
+                        help="the explicit engine's decision procedure (default: its rule)")
     args = parser.parse_args(argv)
+    options: dict[str, object] = {}
+    if args.max_team_states is not None:
+        options["max_team_states"] = args.max_team_states
+    if args.method is not None:
+        options["method"] = args.method
     missions = load_missions()
     ts = rounded(load_system(missions.system), Fraction(args.step))
     robots = {f"car{i + 1}": ts for i in range(args.robots)}
@@ -53,17 +62,17 @@ def main(argv: list[str] | None = None) -> int:
         return decimal_text(x) or f"{x.numerator}/{x.denominator}"
 
     print(f"step {args.step} in, {args.robots} robots, engine {args.engine}, cost {args.cost}; lengths in inches")
-    print("| case | Büchi | C, 1 robot | C, team | team / 1 | C′, team | period | team states | team s |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| case | Büchi | C, 1 robot | C, team | team / 1 | C′, team | period | team states | team s | team CPU s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for case in args.cases.split(","):
         mission = missions.case(case)
         one = symplan.plan(ts, mission.formula, mission.pi, engine="explicit", cost=args.cost)
-        start = time.perf_counter()
-        team = plan_team(robots, mission.formula, mission.pi, engine=args.engine, cost=args.cost)
-        seconds = time.perf_counter() - start
+        start, cpu = time.perf_counter(), time.process_time()
+        team = plan_team(robots, mission.formula, mission.pi, engine=args.engine, cost=args.cost, **options)
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
         print(f"| {case} | {team.buchi_states} | {num(one.cost)} | {num(team.cost)} | "
               f"{float(team.cost / one.cost):.2f} | {num(team.cost_run)} | {num(team.period)} | "
-              f"{team.team_states} | {seconds:.1f} |", flush=True)
+              f"{team.team_states} | {seconds:.1f} | {cpu:.1f} |", flush=True)
     return 0
 
 
