@@ -47,6 +47,15 @@ never beyond a value already found, which bounds the optimum) until it covers ev
 L starts at twice the largest weight. On road grids the optimum is local, so this avoids exploring
 the product from every S-state.
 
+Two decision procedures answer the same three questions. The *pair table* (``method="pairs"``)
+computes the segments between S-states, as above, and searches their costs (``bottleneck``). The
+*fixpoint* procedure (``method="fixpoint"``, ``fixpoint``) never tabulates segments: per candidate
+threshold it computes the S-states of good cycles of H_τ as a greatest fixpoint whose every step
+is one backward search from a whole set of S-states, and bisects τ over the integers; segments are
+searched for only from the states of the one cycle it returns. The table costs about n_S searches
+(one per source), the fixpoint a few searches of the whole product per probe, so which is faster
+depends on n_S against the product's size (``prefer_fixpoint``).
+
 Assembly: expand each S-edge into a concrete minimum segment by predecessors (the F-segment
 in layer 1), concatenate into the product cycle, add the prefix, and project to T. C and C′ are
 then recomputed from the system's exact weights on the returned run.
@@ -118,9 +127,23 @@ def run_costs(system: WeightedTS, pi: Formula, prefix: Sequence[int],
     return int(cycle.max()) * scale, int(gaps[starts < p + 2 * n].max()) * scale
 
 
+#: ``method="auto"``: the fixpoint procedure once n_S × |segment graph| passes this (``prefer_fixpoint``)
+FIXPOINT_ENTRIES = 1 << 22
+
+
 def prefer_fixpoint(prod: Product) -> bool:
-    """The rule ``method="auto"`` follows: the fixpoint search where the pair table would be large."""
-    return False
+    """The rule ``method="auto"`` follows: the fixpoint procedure where a table of segments would be large.
+
+    The measure is the one at which the pair table itself leaves per-source scipy Dijkstra for
+    its all-sources search: n_S × (2|V| + 2n_S), the (source, node) pairs an all-sources search
+    may touch. Below it (the 26-state testbed, small grids) per-source Dijkstra in C wins, by
+    5–20× on the testbed's exact weights; above it the fixpoint procedure was 1.5–5× faster on
+    road grids (dense and sparse lots), teams and most unstructured systems, and 1.3–1.8×
+    slower on one family (uniform random graphs with mission D), measured in
+    benchmarks/README.md ("Explicit engine: the bottleneck without a table of segments").
+    """
+    ns = int(prod.pi.sum())
+    return ns * (2 * prod.num_vertices + 2 * ns) > FIXPOINT_ENTRIES
 
 
 def _has_fair_cycle(prod: Product) -> bool:
@@ -230,15 +253,20 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     largest weight), ``dense_entries`` (use per-source scipy Dijkstra while n_S × |segment graph|
     is at most this, default 2**22; else the layered pair search), ``max_pairs`` (the pairs one
     layered search may hold, default 4·10⁷; beyond, it runs a batch of sources at a time),
-    ``chunk_bytes`` (memory for scipy's dense distance rows per batch, default 256 MiB).
+    ``chunk_bytes`` (memory for scipy's dense distance rows per batch, default 256 MiB), ``method``
+    (``"pairs"``: the table of segments between S-states, ``bottleneck``; ``"fixpoint"``: no
+    table, one greatest fixpoint per probed threshold, ``fixpoint``; ``"auto"``, the default:
+    ``prefer_fixpoint``'s rule). The pair table's options only matter to ``"pairs"``.
 
     Weights of any magnitude are planned exactly: scipy's float64 searches where every path
     weighs less than 2**53, exact integer searches (``exact``) where not. Raises ``Infeasible``
     when no reachable accepting cycle passes π, ``ResourceLimit`` when an exact search passes its
     work limit. ``stats`` holds
     ``backend`` ("numpy" for the layered search, "scipy" for per-source scipy Dijkstra, "exact"
-    for per-source exact Dijkstra), sizes, ``limit_rounds`` and
-    ``seconds`` per phase (product, search, witness).
+    for per-source exact Dijkstra), ``method`` (the one that ran), sizes, ``seconds`` per phase
+    (product, search, witness); with ``"pairs"`` also ``segments``, ``limit_rounds`` and
+    ``batches``, with ``"fixpoint"`` ``probes`` (thresholds tried), ``searches`` and
+    ``cost_buckets`` (the work its limit counts).
     """
     if cost not in MAX_GAP_MODES:
         raise ValueError(f"cost must be one of {', '.join(MAX_GAP_MODES)}, not {cost!r}")
