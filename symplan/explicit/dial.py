@@ -25,7 +25,7 @@ import heapq
 
 import numpy as np
 
-from .arrays import expand_rows, unique_sorted
+from .arrays import expand_rows
 
 __all__ = ["Csr", "Dial", "INF"]
 
@@ -34,16 +34,18 @@ INF = 2**62
 
 
 class Csr:
-    """Adjacency of product vertices: ``indptr`` (n + 1), neighbour ``nbr`` and ``weight`` per edge."""
+    """Adjacency of product vertices: ``indptr`` (n + 1), neighbour ``nbr`` and ``weight`` per edge.
 
-    __slots__ = ("indptr", "deg", "nbr", "weight", "n", "least", "distinct")
+    ``least`` is the least weight (≥ 1), the width of a cost bucket.
+    """
 
-    def __init__(self, indptr: np.ndarray, nbr: np.ndarray, weight: np.ndarray) -> None:
+    __slots__ = ("indptr", "deg", "nbr", "weight", "n", "least")
+
+    def __init__(self, indptr: np.ndarray, nbr: np.ndarray, weight: np.ndarray, least: int) -> None:
         self.indptr, self.nbr, self.weight = indptr, nbr, weight
         self.deg = np.diff(indptr)
         self.n = len(indptr) - 1
-        self.distinct = unique_sorted(weight) if len(weight) else np.ones(1, dtype=np.int64)
-        self.least = max(1, int(self.distinct[0]))
+        self.least = max(1, int(least))
 
 
 class Dial:

@@ -78,19 +78,19 @@ class FixpointSearch:
         self.ns = ns = len(self.s_vertices)
         self.stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**31 else np.int64)
         self.stop_index[self.s_vertices] = np.arange(ns)
-        self.accepting = prod.accepting.astype(np.int64)
+        self.accepting = prod.accepting.astype(np.uint8)
         w = prod.weights
-        # narrow copies where they fit: the backward arrays are this search's own memory
-        w_small = w.astype(np.int32) if len(w) and int(w.max()) < 2**31 else w
-        self.forward = Csr(prod.indptr, prod.indices, w_small)
+        least, most = (int(w.min()), int(w.max())) if len(w) else (1, 1)
+        self.forward = Csr(prod.indptr, prod.indices, w, least)
+        # the backward adjacency is this search's own memory: int32 weights where they fit
         order = np.argsort(prod.indices, kind="stable")
         rev_indptr = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(np.bincount(prod.indices, minlength=n), out=rev_indptr[1:])
+        rev_w = w[order].astype(np.int32) if most < 2**31 else w[order]
         src = np.repeat(np.arange(n, dtype=prod.indices.dtype), np.diff(prod.indptr))
-        self.backward = Csr(rev_indptr, src[order], w_small[order])
+        self.backward = Csr(rev_indptr, src[order], rev_w, least)
         del order, src
-        max_w = int(self.forward.distinct[-1]) if len(w) else 1
-        self.upper = max(1, n * max_w)  # no minimum segment is longer (a simple path)
+        self.upper = max(1, n * most)  # no minimum segment is longer (a simple path)
         self.max_steps = max_steps  # buckets over all searches: the work limit
         self.steps = 0
         self.searches = 0
