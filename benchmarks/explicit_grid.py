@@ -72,7 +72,7 @@ def main() -> None:
             s = lasso.stats["seconds"]
             print(f"| {n}×{n} | {mode} | {system.num_states} | {lasso.product_states} ({lasso.reachable_states}) "
                   f"| {lasso.stats['pi_states']} | {decimal_text(lasso.cost)} | {decimal_text(lasso.cost_run)} "
-                  f"| {lasso.stats['limit_rounds']} | {s['product']:.3f} | {s['search']:.3f} | {s['witness']:.3f} "
+                  f"| {lasso.stats.get('limit_rounds', '–')} | {s['product']:.3f} | {s['search']:.3f} | {s['witness']:.3f} "
                   f"| {wall:.3f} | {first:.3f} |", flush=True)
         print(f"<!-- grid {n}: system built in {t_build:.2f} s -->")
 
@@ -93,7 +93,7 @@ def ring(n: int) -> None:
         t = time.perf_counter()
         lasso = solve(system, automaton, pi, mode)
         print(f"ring {n} {mode}: C {lasso.cost} C′ {lasso.cost_run}, {time.perf_counter() - t:.3f} s, "
-              f"rounds {lasso.stats['limit_rounds']}, {lasso.stats['seconds']}", flush=True)
+              f"rounds {lasso.stats.get('limit_rounds', '–')}, {lasso.stats['seconds']}", flush=True)
 
 
 def compare(args) -> None:
