@@ -52,10 +52,13 @@ class Dial:
     """The search of the module docstring; ``hits`` holds, per stop index and flag, the least cost found."""
 
     def __init__(self, graph: Csr, stop_index: np.ndarray, num_stops: int, accepting: np.ndarray | None,
-                 bound: int, keep_pred: bool = False, stamp: np.ndarray | None = None) -> None:
+                 bound: int, keep_pred: bool = False, stamp: np.ndarray | None = None,
+                 best: np.ndarray | None = None) -> None:
         self.g, self.stop_index, self.acc, self.bound = graph, stop_index, accepting, int(bound)
         self.keep_pred = keep_pred
-        self.best = np.full(2 * graph.n, INF, dtype=np.int64)
+        # ``best`` may be a caller's array of INF, shared by many small searches (``release``)
+        self.best = np.full(2 * graph.n, INF, dtype=np.int64) if best is None else best
+        self.written: list[np.ndarray] | None = None if best is None else []  # labels to reset
         # scratch for deduplication, any content: a caller may share one between searches
         self.stamp = np.empty(2 * graph.n, dtype=np.int32) if stamp is None else stamp
         self.hits = np.full(2 * num_stops, INF, dtype=np.int64)
@@ -77,6 +80,8 @@ class Dial:
         free = self.stop_index[v] < 0
         if free.any():
             self.best[labels[free]] = 0
+            if self.written is not None:
+                self.written.append(labels[free])
             if self.keep_pred:
                 self.settled.append((labels[free], np.full(int(free.sum()), -1, dtype=np.int64)))
         self._expand(labels, np.zeros(len(v), dtype=np.int64))
@@ -104,6 +109,8 @@ class Dial:
             parents = parents[keep] if parents is not None else None
             if width > 1 and len(labels):  # the cheapest entry of each label
                 np.minimum.at(self.best, labels, costs)
+                if self.written is not None:
+                    self.written.append(labels)
                 keep = costs == self.best[labels]
                 labels, costs = labels[keep], costs[keep]
                 parents = parents[keep] if parents is not None else None
@@ -116,12 +123,16 @@ class Dial:
                 # a flag-1 label no more costly dominates its flag-0 twin (also one of this bucket)
                 one = (labels & 1) == 1
                 self.best[labels[one]] = costs[one]
+                if self.written is not None:
+                    self.written.append(labels[one])
                 keep = one | (costs < self.best[labels | 1])
                 labels, costs = labels[keep], costs[keep]
                 parents = parents[keep] if parents is not None else None
             if not len(labels):
                 continue
             self.best[labels] = costs
+            if self.written is not None:
+                self.written.append(labels)
             self.steps += 1
             if parents is not None:
                 self.settled.append((labels, parents))
@@ -181,6 +192,12 @@ class Dial:
                 heapq.heappush(self.heap, key)
             else:
                 slot.append(chunk)
+
+    def release(self) -> None:
+        """Reset every entry this search wrote in a shared ``best`` to INF, for the next search."""
+        for labels in self.written or ():
+            self.best[labels] = INF
+        self.written = []
 
     # -- answers ------------------------------------------------------------------------------
     def hit_cost(self, through_f: bool) -> np.ndarray:

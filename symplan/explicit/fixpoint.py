@@ -97,6 +97,7 @@ class FixpointSearch:
         self.probes = 0
         self.horizon = 0  # searches run at least this far (``_search``)
         self._cache: dict[tuple[bool, bytes], tuple[int, np.ndarray]] = {}
+        self._scratch: tuple[np.ndarray, np.ndarray] | None = None
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
@@ -231,10 +232,17 @@ class FixpointSearch:
     # -- the witness ------------------------------------------------------------------------
     def segment(self, a: int, tau: int, targets: np.ndarray, through_f: bool) -> tuple[list[int], int]:
         """Return a least-cost segment ≤ τ from S-index ``a`` into the mask ``targets`` (meeting F if asked)."""
-        d = self._dial(self.forward, through_f, tau, keep_pred=True)
-        d.seed(self.s_vertices[a : a + 1])
-        d.run()
-        self._count(d, 0)
+        if self._scratch is None:  # a walk runs many small searches: one array of costs for all
+            self._scratch = (np.full(2 * self.n, INF, dtype=np.int64), np.empty(2 * self.n, dtype=np.int32))
+        self.searches += 1
+        d = Dial(self.forward, self.stop_index, self.ns, self.accepting if through_f else None, tau,
+                 keep_pred=True, best=self._scratch[0], stamp=self._scratch[1])
+        try:
+            d.seed(self.s_vertices[a : a + 1])
+            d.run()
+            self._count(d, 0)
+        finally:
+            d.release()
         cost = np.where(targets, d.hit_cost(through_f), INF)
         b = int(np.argmin(cost))
         if cost[b] > tau:
