@@ -127,23 +127,33 @@ def run_costs(system: WeightedTS, pi: Formula, prefix: Sequence[int],
     return int(cycle.max()) * scale, int(gaps[starts < p + 2 * n].max()) * scale
 
 
-#: ``method="auto"``: the fixpoint procedure once n_S × |segment graph| passes this (``prefer_fixpoint``)
+#: ``method="auto"``: the pair table below this many n_S × |segment graph| entries (``prefer_fixpoint``)
 FIXPOINT_ENTRIES = 1 << 22
+#: ... and above it, the fixpoint procedure when at most this share of the product is in S, or when
+#: the product has at least ``FIXPOINT_STATES`` states
+FIXPOINT_SHARE = 0.1
+FIXPOINT_STATES = 1 << 17
 
 
 def prefer_fixpoint(prod: Product) -> bool:
-    """The rule ``method="auto"`` follows: the fixpoint procedure where a table of segments would be large.
+    """The rule ``method="auto"`` follows: the fixpoint procedure where a table of segments costs most.
 
-    The measure is the one at which the pair table itself leaves per-source scipy Dijkstra for
-    its all-sources search: n_S × (2|V| + 2n_S), the (source, node) pairs an all-sources search
-    may touch. Below it (the 26-state testbed, small grids) per-source Dijkstra in C wins, by
-    5–20× on the testbed's exact weights; above it the fixpoint procedure was 1.5–5× faster on
-    road grids (dense and sparse lots), teams and most unstructured systems, and 1.3–1.8×
-    slower on one family (uniform random graphs with mission D), measured in
+    Below ``FIXPOINT_ENTRIES`` (n_S × (2|V| + 2n_S), the measure at which the pair table itself
+    leaves per-source scipy Dijkstra for its all-sources search: the 26-state testbed, small
+    grids) the table wins, 5–20× on the testbed. Above it the fixpoint procedure wins where S is
+    sparse — few S-states per product state, long segments whose per-source searches overlap
+    most: sparse lots 1.2–6×, teams (8 % of the product in S) about 3× — and loses up to 2× where
+    S is dense on small products (dense lots at 64², uniform random graphs of 10⁴ states: 13–19 %
+    in S). From ``FIXPOINT_STATES`` product states on it is taken anyway: there it was 1.2–2.1×
+    faster (dense lots at 128²–256², uniform graphs of 10⁵ states, mission A) or 0.75–0.86× (mission
+    D on the same), and it needs about a third of the table's memory per product state. Measured in
     benchmarks/README.md ("Explicit engine: the bottleneck without a table of segments").
     """
+    n = prod.num_vertices
     ns = int(prod.pi.sum())
-    return ns * (2 * prod.num_vertices + 2 * ns) > FIXPOINT_ENTRIES
+    if ns * (2 * n + 2 * ns) <= FIXPOINT_ENTRIES:
+        return False
+    return ns <= FIXPOINT_SHARE * n or n >= FIXPOINT_STATES
 
 
 def _has_fair_cycle(prod: Product) -> bool:
