@@ -71,7 +71,7 @@ class Walk:
 class FixpointSearch:
     """The product's forward and backward adjacency, the S-states, and the searches over them."""
 
-    def __init__(self, prod: Product, max_steps: int = 50_000_000) -> None:
+    def __init__(self, prod: Product, max_steps: int = 10_000_000) -> None:
         n = prod.num_vertices
         self.n = n
         self.s_vertices = np.flatnonzero(prod.pi).astype(np.int64)
@@ -91,7 +91,9 @@ class FixpointSearch:
         self.backward = Csr(rev_indptr, src[order], rev_w, least)
         del order, src
         self.upper = max(1, n * most)  # no minimum segment is longer (a simple path)
-        self.max_steps = max_steps  # buckets over all searches: the work limit
+        # the work limit: cost buckets settled over all searches (a bucket is a few numpy calls,
+        # ~0.1 ms on small ones: 10⁷ is hours; grids and random graphs of 10⁵–10⁶ states settle 350–2,600)
+        self.max_steps = max_steps
         self.steps = 0
         self.searches = 0
         self.probes = 0

@@ -8,10 +8,9 @@ the nearest state of the cycle (the prefix is free), for C′ and lex the free p
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from typing import Any
-
-import time
 
 import numpy as np
 import scipy.sparse as sp
