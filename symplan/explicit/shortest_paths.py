@@ -312,6 +312,8 @@ class LayeredSearch:
             w = self.weights[edge]
             if len(self.distinct) <= 16:  # few distinct weights (road grids): one mask each
                 parts = [(cost + x, new_keys[w == x]) for x in self.distinct]
+            elif not len(w):  # every node of this layer is a dead end (np.split would give one empty part)
+                parts = []
             else:
                 order = np.argsort(w)
                 w, new_keys = w[order], new_keys[order]

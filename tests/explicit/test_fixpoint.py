@@ -116,3 +116,27 @@ def test_an_unknown_method_is_refused():
     system, automaton, pi = random_system(rng), random_buchi(rng), rng.choice(PIS)
     with pytest.raises(ValueError, match="method"):
         solve(system, automaton, pi, "suffix", method="bisect")
+
+
+def test_a_layer_of_dead_ends_with_many_distinct_weights():
+    """Regression: the pair table's layered search crashed (IndexError) when a whole cost layer
+    had no out-edges and the weights had more than 16 distinct values (the exact testbed's team)."""
+    from fractions import Fraction
+
+    from symplan.systems.ts import WeightedTS
+
+    rng = random.Random(290)
+    n = rng.randint(3, 8)
+    labels = tuple(frozenset(x for x in ("p", "q") if rng.random() < 0.4) for _ in range(n))
+    edges = []
+    for u in range(n):
+        for v in sorted(rng.sample(range(n), rng.randint(1, min(3, n)))):
+            edges.append((u, v, Fraction(rng.randint(1, 60))))
+    ts = WeightedTS(tuple(f"q{i}" for i in range(n)), 0, labels, tuple(edges))
+    automaton, pi = random_buchi(rng), rng.choice(PIS)
+    for mode in ("suffix", "run", "lex"):
+        table = _solve(ts, automaton, pi, mode, method="pairs", dense_entries=0, initial_limit=1)
+        fix = _solve(ts, automaton, pi, mode, method="fixpoint")
+        assert (table is None) == (fix is None)
+        if fix is not None:
+            assert KEY[mode](table) == KEY[mode](fix)
