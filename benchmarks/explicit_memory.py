@@ -41,11 +41,11 @@ def main() -> None:
     ap.add_argument("--cost", default="suffix")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-pairs", type=int, default=None, help="the engine's max_pairs option (default: its own)")
-    ap.add_argument("--method", default=None, help="the engine's method option (pairs, fixpoint; default: its rule)")
+    ap.add_argument("--procedure", default=None, help="the engine's procedure (pairs, fixpoint; default: its rule)")
     args = ap.parse_args()
     options: dict[str, object] = {} if args.max_pairs is None else {"max_pairs": args.max_pairs}
-    if args.method is not None:
-        options["method"] = args.method
+    if args.procedure is not None:
+        options["procedure"] = args.procedure
     m = mission(args.mission)
     t = time.perf_counter()
     system = explicit_system(grid_spec(args.size, seed=args.seed, density=args.density))

@@ -3,9 +3,9 @@
     .venv/bin/python benchmarks/explicit_methods.py [--families testbed,grid,uniform,geometric]
         [--grids 32,64,128] [--sizes 10000,100000] [--modes suffix,run,lex]
 
-For every instance and cost mode, ``symplan.explicit.solve`` with ``method="pairs"`` and with
-``method="fixpoint"`` (CPU seconds of the solve, building the system outside the clock), the two
-optima (they must agree: the script stops otherwise), and what ``method="auto"`` chose. Families:
+For every instance and cost mode, ``symplan.explicit.solve`` with ``procedure="pairs"`` and with
+``procedure="fixpoint"`` (CPU seconds of the solve, building the system outside the clock), the two
+optima (they must agree: the script stops otherwise), and what ``procedure="auto"`` chose. Families:
 the testbed's cases A–G (26 states, exact weights), road grids with dense lots (density 1/4,
 missions A, D) and sparse lots (1/64, mission A), and the unstructured systems of
 ``symbolic_unstructured.py`` (missions A and D). Prints a Markdown table; the numbers are recorded
@@ -85,7 +85,7 @@ def main() -> None:
             got: dict[str, tuple[Any, float]] = {}
             for method in ("pairs", "fixpoint"):
                 t = time.process_time()
-                lasso = solve(system, automaton, pi, mode, method=method)
+                lasso = solve(system, automaton, pi, mode, procedure=method)
                 value = lasso.cost if mode == "suffix" else lasso.cost_run if mode == "run" else (lasso.cost,
                                                                                                    lasso.cost_run)
                 got[method] = (value, time.process_time() - t)

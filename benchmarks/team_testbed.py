@@ -11,7 +11,7 @@ the team, its period, the team states and the team's planning seconds (translate
 verify, one run; wall and CPU). The numbers are recorded in ``benchmarks/team.md``.
 
     .venv/bin/python benchmarks/team_testbed.py [--step 10] [--robots 2] [--engine explicit]
-        [--cases A,B,...] [--cost suffix] [--max-team-states N] [--method pairs|fixpoint]
+        [--cases A,B,...] [--cost suffix] [--max-team-states N] [--procedure pairs|fixpoint]
 """
 
 from __future__ import annotations
@@ -46,14 +46,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cases", default="A,B,C,D,E,F,G")
     parser.add_argument("--max-team-states", type=int, default=None,
                         help="the explicit engine's limit on reachable team states (default: its own)")
-    parser.add_argument("--method", default=None, choices=("pairs", "fixpoint"),
+    parser.add_argument("--procedure", default=None, choices=("pairs", "fixpoint"),
                         help="the explicit engine's decision procedure (default: its rule)")
     args = parser.parse_args(argv)
     options: dict[str, object] = {}
     if args.max_team_states is not None:
         options["max_team_states"] = args.max_team_states
-    if args.method is not None:
-        options["method"] = args.method
+    if args.procedure is not None:
+        options["procedure"] = args.procedure
     missions = load_missions()
     ts = rounded(load_system(missions.system), Fraction(args.step))
     robots = {f"car{i + 1}": ts for i in range(args.robots)}

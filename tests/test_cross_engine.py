@@ -5,7 +5,7 @@ three cost modes. Every symbolic lasso is checked by ``symplan.verify`` (the for
 semantics, or the automaton's acceptance) and by the oracle's independent recomputation. The
 ``cudd`` backend runs every instance, ``autoref`` every fifth, and the ``seg`` decision procedure
 (instead of ``pairs``) every fourth; ``engine="auto"``'s choice every instance; the explicit
-engine by its pair table and by its fixpoint procedure (``method``) every instance. A failure message
+engine by its pair table and by its fixpoint procedure (``procedure``) every instance. A failure message
 names the seed.
 """
 
@@ -66,9 +66,9 @@ def test_symbolic_matches_explicit_and_verifies(block):
         brute = brute_force_costs(system, automaton, pi, 5) if seed % 3 == 0 else None
         backends = [("cudd", "pairs")] + [("autoref", "pairs")] * (seed % 5 == 0) + [("cudd", "seg")] * (seed % 4 == 1)
         for mode in ("suffix", "run", "lex"):
-            ref = solve_or_none(explicit_solve, system, automaton, pi, mode, method="pairs")
+            ref = solve_or_none(explicit_solve, system, automaton, pi, mode, procedure="pairs")
             # the explicit engine's other decision procedure: the same optimum, its own run
-            fix = solve_or_none(explicit_solve, system, automaton, pi, mode, method="fixpoint")
+            fix = solve_or_none(explicit_solve, system, automaton, pi, mode, procedure="fixpoint")
             assert (fix is None) == (ref is None) and (fix is None or KEY[mode](fix) == KEY[mode](ref)), seed
             if fix is not None:
                 check_lasso(system, automaton, pi, fix)

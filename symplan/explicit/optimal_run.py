@@ -47,9 +47,9 @@ never beyond a value already found, which bounds the optimum) until it covers ev
 L starts at twice the largest weight. On road grids the optimum is local, so this avoids exploring
 the product from every S-state.
 
-Two decision procedures answer the same three questions. The *pair table* (``method="pairs"``)
+Two decision procedures answer the same three questions. The *pair table* (``procedure="pairs"``)
 computes the segments between S-states, as above, and searches their costs (``bottleneck``). The
-*fixpoint* procedure (``method="fixpoint"``, ``fixpoint``) never tabulates segments: per candidate
+*fixpoint* procedure (``procedure="fixpoint"``, ``fixpoint``) never tabulates segments: per candidate
 threshold it computes the S-states of good cycles of H_τ as a greatest fixpoint whose every step
 is one backward search from a whole set of S-states, and bisects τ over the integers; segments are
 searched for only from the states of the one cycle it returns. The table costs about n_S searches
@@ -91,8 +91,8 @@ __all__ = ["solve", "run_costs"]
 # start over, so one search is faster while it fits (dense lots, 256²: 3 s CPU against 28 s
 # with a 2M budget)
 _MAX_PAIRS = 40_000_000
-_OPTIONS = {"initial_limit", "chunk_bytes", "dense_entries", "max_pairs", "method"}
-METHODS = ("auto", "pairs", "fixpoint")
+_OPTIONS = {"initial_limit", "chunk_bytes", "dense_entries", "max_pairs", "procedure"}
+PROCEDURES = ("auto", "pairs", "fixpoint")
 
 
 def run_costs(system: WeightedTS, pi: Formula, prefix: Sequence[int],
@@ -127,7 +127,7 @@ def run_costs(system: WeightedTS, pi: Formula, prefix: Sequence[int],
     return int(cycle.max()) * scale, int(gaps[starts < p + 2 * n].max()) * scale
 
 
-#: ``method="auto"``: the pair table below this many n_S × |segment graph| entries (``prefer_fixpoint``)
+#: ``procedure="auto"``: the pair table below this many n_S × |segment graph| entries (``prefer_fixpoint``)
 FIXPOINT_ENTRIES = 1 << 22
 #: ... and above it, the fixpoint procedure when at most this share of the product is in S, or when
 #: the product has at least ``FIXPOINT_STATES`` states
@@ -136,7 +136,7 @@ FIXPOINT_STATES = 1 << 17
 
 
 def prefer_fixpoint(prod: Product) -> bool:
-    """The rule ``method="auto"`` follows: the fixpoint procedure where a table of segments costs most.
+    """The rule ``procedure="auto"`` follows: the fixpoint procedure where a table of segments costs most.
 
     Below ``FIXPOINT_ENTRIES`` (n_S × (2|V| + 2n_S), the measure at which the pair table itself
     leaves per-source scipy Dijkstra for its all-sources search: the 26-state testbed, small
@@ -263,7 +263,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     largest weight), ``dense_entries`` (use per-source scipy Dijkstra while n_S × |segment graph|
     is at most this, default 2**22; else the layered pair search), ``max_pairs`` (the pairs one
     layered search may hold, default 4·10⁷; beyond, it runs a batch of sources at a time),
-    ``chunk_bytes`` (memory for scipy's dense distance rows per batch, default 256 MiB), ``method``
+    ``chunk_bytes`` (memory for scipy's dense distance rows per batch, default 256 MiB), ``procedure``
     (``"pairs"``: the table of segments between S-states, ``bottleneck``; ``"fixpoint"``: no
     table, one greatest fixpoint per probed threshold, ``fixpoint``; ``"auto"``, the default:
     ``prefer_fixpoint``'s rule). The pair table's options only matter to ``"pairs"``.
@@ -273,7 +273,7 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     when no reachable accepting cycle passes π, ``ResourceLimit`` when an exact search passes its
     work limit. ``stats`` holds
     ``backend`` ("numpy" for the layered search, "scipy" for per-source scipy Dijkstra, "exact"
-    for per-source exact Dijkstra), ``method`` (the one that ran), sizes, ``seconds`` per phase
+    for per-source exact Dijkstra), ``procedure`` (the one that ran), sizes, ``seconds`` per phase
     (product, search, witness); with ``"pairs"`` also ``segments``, ``limit_rounds`` and
     ``batches``, with ``"fixpoint"`` ``probes`` (thresholds tried), ``searches`` and
     ``cost_buckets`` (the work its limit counts).
@@ -283,9 +283,9 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     unknown = set(options) - _OPTIONS
     if unknown:
         raise TypeError(f"unknown option(s) for the explicit engine: {', '.join(sorted(unknown))}")
-    method = options.get("method", "auto")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
+    procedure = options.get("procedure", "auto")
+    if procedure not in PROCEDURES:
+        raise ValueError(f"procedure must be one of {', '.join(PROCEDURES)}, not {procedure!r}")
     seconds: dict[str, float] = {}
     t = time.perf_counter()
     prod = build_product(system, automaton, pi)
@@ -293,15 +293,15 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     if not _has_fair_cycle(prod):
         raise Infeasible()
 
-    if method == "auto":
-        method = "fixpoint" if prefer_fixpoint(prod) else "pairs"
-    if method == "fixpoint" and not fixpoint_run.applies(prod):
-        method = "pairs"  # weights beyond int64: the pair table's exact searches
-    if method == "fixpoint":
+    if procedure == "auto":
+        procedure = "fixpoint" if prefer_fixpoint(prod) else "pairs"
+    if procedure == "fixpoint" and not fixpoint_run.applies(prod):
+        procedure = "pairs"  # weights beyond int64: the pair table's exact searches
+    if procedure == "fixpoint":
         t = time.perf_counter()
         prefix_v, cycle_v, value, stats = fixpoint_run.plan(prod, cost)
         seconds.update(stats.pop("seconds"))
-        stats.update(backend="numpy", method="fixpoint")
+        stats.update(backend="numpy", procedure="fixpoint")
         run = (prefix_v, cycle_v)
     else:
         run, value, stats = _pairs(prod, system, cost, options, seconds)
@@ -403,7 +403,7 @@ def _pairs(prod: Product, system: WeightedTS, cost: str, options: dict[str, Any]
     seconds["witness"] = time.perf_counter() - t
     return run, plan.value, {
         "backend": backend,
-        "method": "pairs",
+        "procedure": "pairs",
         "pi_states": graph.ns,
         "segments": len(seg.c0),
         "limit_rounds": rounds,

@@ -1,4 +1,4 @@
-"""The fixpoint decision procedure (``method="fixpoint"``) against brute force, the pair table and its own parts."""
+"""The fixpoint decision procedure (``procedure="fixpoint"``) against brute force, the pair table and its own parts."""
 
 from __future__ import annotations
 
@@ -36,11 +36,11 @@ def test_fixpoint_matches_brute_force(block):
         system, automaton, pi = random_system(rng, 2, 5, 3), random_buchi(rng), rng.choice(PIS)
         brute = brute_force_costs(system, automaton, pi, MAX_LEN)
         for mode in ("suffix", "run", "lex"):
-            lasso = _solve(system, automaton, pi, mode, method="fixpoint")
+            lasso = _solve(system, automaton, pi, mode, procedure="fixpoint")
             if lasso is None:
                 assert brute[mode] is None, f"seed {seed} {mode}: fixpoint infeasible, brute force {brute[mode]}"
                 continue
-            assert lasso.stats["method"] == "fixpoint"
+            assert lasso.stats["procedure"] == "fixpoint"
             feasible += mode == "suffix"
             c, c_run = check_lasso(system, automaton, pi, lasso)
             got = c if mode == "suffix" else c_run
@@ -63,8 +63,8 @@ def test_fixpoint_matches_the_pair_table_on_larger_systems(block):
         rng = random.Random(1000 + seed)
         system, automaton, pi = random_system(rng, 20, 120, 3), random_buchi(rng, 4), rng.choice(PIS)
         for mode in ("suffix", "run", "lex"):
-            ref = _solve(system, automaton, pi, mode, method="pairs")
-            got = _solve(system, automaton, pi, mode, method="fixpoint")
+            ref = _solve(system, automaton, pi, mode, procedure="pairs")
+            got = _solve(system, automaton, pi, mode, procedure="fixpoint")
             assert (ref is None) == (got is None), f"seed {seed} {mode}"
             if got is None:
                 continue
@@ -111,11 +111,11 @@ def test_the_searches_honour_their_work_limit():
         fs.fair(10**6)
 
 
-def test_an_unknown_method_is_refused():
+def test_an_unknown_procedure_is_refused():
     rng = random.Random(0)
     system, automaton, pi = random_system(rng), random_buchi(rng), rng.choice(PIS)
-    with pytest.raises(ValueError, match="method"):
-        solve(system, automaton, pi, "suffix", method="bisect")
+    with pytest.raises(ValueError, match="procedure"):
+        solve(system, automaton, pi, "suffix", procedure="bisect")
 
 
 def test_a_layer_of_dead_ends_with_many_distinct_weights():
@@ -135,8 +135,8 @@ def test_a_layer_of_dead_ends_with_many_distinct_weights():
     ts = WeightedTS(tuple(f"q{i}" for i in range(n)), 0, labels, tuple(edges))
     automaton, pi = random_buchi(rng), rng.choice(PIS)
     for mode in ("suffix", "run", "lex"):
-        table = _solve(ts, automaton, pi, mode, method="pairs", dense_entries=0, initial_limit=1)
-        fix = _solve(ts, automaton, pi, mode, method="fixpoint")
+        table = _solve(ts, automaton, pi, mode, procedure="pairs", dense_entries=0, initial_limit=1)
+        fix = _solve(ts, automaton, pi, mode, procedure="fixpoint")
         assert (table is None) == (fix is None)
         if fix is not None:
             assert KEY[mode](table) == KEY[mode](fix)

@@ -51,7 +51,7 @@ def test_explicit_team_engine_is_optimal(block):
         for mode in ("suffix", "run", "lex"):
             try:
                 # odd seeds: the fixpoint decision procedure instead of the pair table
-                lasso = solve_team(team, automaton, pi, mode, method="fixpoint" if seed % 2 else "pairs")
+                lasso = solve_team(team, automaton, pi, mode, procedure="fixpoint" if seed % 2 else "pairs")
             except Infeasible:
                 assert not has_fair_cycle(product), f"{where} {mode}: engine infeasible, a fair cycle exists"
                 continue
