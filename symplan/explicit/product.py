@@ -1,19 +1,36 @@
-"""Build the reachable part of the product automaton P = T × B (paper, Def. 4.1) as a CSR graph.
+"""Build the reachable part of the product automaton P = T × B (paper, Def. 4.1) as a compact CSR graph.
 
 Source-label convention: ``(q, s) → (q', s')`` iff ``q → q'`` in T and ``s –L(q)→ s'`` in B;
 initial states ``{q0} × S0``; accepting ``Q × F``; ``S_π = {(q, s) : π(L(q))}``. Only the states
 reachable from the initial ones are built (Alg. 2 silently assumes the optimal cycle is reachable).
 
 Each automaton guard and π are evaluated once per *distinct label set* of the system, not per
-state. Edges are generated in numpy: states are joined with their system edges and then with
-the automaton successors of their (label class, automaton state) key, all with ``np.repeat`` —
-no Python loop over states or edges. Reachability is one scipy BFS over the whole product when
-that is small, else a level-by-level frontier expansion that builds only the reachable part.
+state. The product's edges are never held in a wide form: a pair ``(q, s)`` is its *flat id*
+``q · |S| + s``, and the construction runs in two passes over flat ids, each vectorized with
+numpy per frontier or per chunk of vertices, with no Python object per state or edge.
+
+1. **Reachability.** A breadth-first search marks the reachable flat ids. Each frontier is
+   joined with its system edges and then with the automaton successors of its (label class,
+   automaton state) key (``np.repeat`` joins); the targets are kept only long enough to find the
+   new ones. The marks are a bool per flat id when ``|Q|·|S|`` is moderate, else a ``SortedSet``
+   of the flat ids met (memory per reachable pair, not per pair of the whole product). When the
+   whole product is small its edges are generated at once and one scipy BFS finds the reachable
+   part (no per-level overhead on long, thin systems).
+2. **Numbering and edges.** Reachable flat ids are numbered in increasing order (deterministic);
+   a vertex's out-degree is ``deg_T(q) · |δ(s, L(q))|``, so the int64 row pointer is a prefix
+   sum, and the int32 targets and the weight classes are written into preallocated arrays a
+   chunk of vertices at a time. A target's number comes from a dense int32 map over flat ids
+   when it is not much larger than the reachable part, else from a binary search in the sorted
+   reachable flat ids.
+
+Weights are stored once per *distinct* integer weight (``weight_table``) and per edge as the
+narrowest unsigned index into it (``weight_index``, one byte on road grids): most systems have
+few distinct weights, and the weights were the widest per-edge array.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -22,29 +39,52 @@ from scipy.sparse.csgraph import breadth_first_order
 from ..automata.buchi import Buchi
 from ..ltl.syntax import FALSE, Formula, evaluate
 from ..systems.ts import WeightedTS
-from .arrays import expand_rows, unique_sorted
+from .arrays import SortedSet, expand_rows, unique_sorted, weight_classes
 
-__all__ = ["Product", "build_product"]
+__all__ = ["Product", "build_product", "DENSE_SLOTS", "CHUNK_EDGES"]
+
+#: Below this many flat ids (|Q|·|S|) the reachability marks are one bool per flat id (128 MB at
+#: most); above, a sorted set of the flat ids met, which costs per reachable pair.
+DENSE_SLOTS = 1 << 27
+
+#: Product edges generated at once while searching or filling (about 40 bytes each in flight).
+CHUNK_EDGES = 1 << 21
 
 
-@dataclass(frozen=True, eq=False)
 class Product:
     """The reachable product graph; vertex ``v`` is the pair ``(system[v], buchi[v])``.
 
     Vertices are numbered by the flat id ``q · |S| + s`` in increasing order (deterministic).
-    ``indptr``/``indices``/``weights`` are the CSR adjacency (integer weights of the system's
-    ``integer_weights``, targets sorted within a row).
+    ``indptr``/``indices`` are the CSR adjacency (targets sorted within a row); edge ``e``
+    weighs ``weight_table[weight_index[e]]`` (the system's ``integer_weights``).
+
+    Attributes: ``system`` int32 [n] (int64 beyond 2**31 system states), ``buchi`` int32 [n],
+    ``indptr`` int64 [n + 1], ``indices`` int32 [m] (int64 beyond 2**31 vertices),
+    ``weight_index`` uint8/uint16/uint32 [m], ``weight_table`` int64 sorted distinct weights
+    (Python ints, dtype object, when a weight passes 2**62), ``initial`` int64 (vertices of
+    {q0} × S0, sorted), ``accepting`` bool [n] (Q × F), ``pi`` bool [n] (S_π), ``full_size``
+    = |Q| · |S|.
+
+    Build one with ``build_product``. The constructor also takes ``weights=`` (one weight per
+    edge) instead of ``weight_index``/``weight_table``, for graphs given directly (tests).
     """
 
-    system: np.ndarray  # int32 [n]: T-state of each vertex (int64 beyond 2**31 states)
-    buchi: np.ndarray  # int32 [n]: automaton state of each vertex
-    indptr: np.ndarray  # int64 [n + 1]
-    indices: np.ndarray  # int32 [m] (int64 beyond 2**30 vertices)
-    weights: np.ndarray  # int64 [m], or Python ints (dtype object) for weights beyond int64
-    initial: np.ndarray  # int64: vertices of {q0} × S0, sorted
-    accepting: np.ndarray  # bool [n]: Q × F
-    pi: np.ndarray  # bool [n]: S_π
-    full_size: int  # |Q| · |S|
+    __slots__ = ("system", "buchi", "indptr", "indices", "weight_index", "weight_table", "initial", "accepting",
+                 "pi", "full_size")
+
+    def __init__(self, *, system: np.ndarray, buchi: np.ndarray, indptr: np.ndarray, indices: np.ndarray,
+                 initial: np.ndarray, accepting: np.ndarray, pi: np.ndarray, full_size: int,
+                 weights: np.ndarray | None = None, weight_index: np.ndarray | None = None,
+                 weight_table: np.ndarray | None = None) -> None:
+        if weights is not None:
+            if weight_index is not None or weight_table is not None:
+                raise TypeError("give either weights or weight_index and weight_table, not both")
+            weight_table, weight_index = weight_classes(np.asarray(weights))
+        elif weight_index is None or weight_table is None:
+            raise TypeError("give weights, or weight_index and weight_table")
+        self.system, self.buchi, self.indptr, self.indices = system, buchi, indptr, indices
+        self.weight_index, self.weight_table = weight_index, weight_table
+        self.initial, self.accepting, self.pi, self.full_size = initial, accepting, pi, full_size
 
     @property
     def num_vertices(self) -> int:
@@ -54,16 +94,26 @@ class Product:
     def num_edges(self) -> int:
         return len(self.indices)
 
+    @property
+    def weights(self) -> np.ndarray:
+        """Every edge's weight, int64 (object beyond int64): a new [m] array on every access."""
+        return self.weight_table[self.weight_index]
+
     def edge_sources(self) -> np.ndarray:
         """Return the source vertex of every CSR edge (the COO row array)."""
         return np.repeat(np.arange(self.num_vertices, dtype=np.int64), np.diff(self.indptr))
+
+    def nbytes(self) -> int:
+        """Return the bytes the product's arrays hold (the weight table's Python ints not counted)."""
+        return sum(int(getattr(self, name).nbytes) for name in self.__slots__ if name != "full_size")
 
 
 def _label_classes(system: WeightedTS) -> tuple[np.ndarray, list[frozenset[str]]]:
     """Group the system's states by label set; classes are numbered in sorted label order."""
     distinct = sorted(set(system.labels), key=lambda lab: (len(lab), sorted(lab)))
     number = {lab: i for i, lab in enumerate(distinct)}
-    cls = np.fromiter((number[lab] for lab in system.labels), dtype=np.int64, count=system.num_states)
+    dtype = np.int32 if len(distinct) < 2**31 else np.int64
+    cls = np.fromiter((number[lab] for lab in system.labels), dtype=dtype, count=system.num_states)
     return cls, distinct
 
 
@@ -88,100 +138,151 @@ def _automaton_table(automaton: Buchi, letters: list[frozenset[str]]) -> tuple[n
     return indptr, targets
 
 
+class _Joins:
+    """The product's edges out of given flat ids, from the system's CSR and the automaton table."""
+
+    def __init__(self, system: WeightedTS, automaton: Buchi) -> None:
+        self.k = k = automaton.num_states
+        nq = system.num_states
+        self.cls, self.letters = _label_classes(system)
+        self.t_indptr, self.t_dst = _automaton_table(automaton, self.letters)
+        self.t_deg = np.diff(self.t_indptr)
+        src_q, self.dst_q, w_q = system.arrays
+        self.q_indptr = np.zeros(nq + 1, dtype=np.int64)
+        np.cumsum(np.bincount(src_q, minlength=nq), out=self.q_indptr[1:])
+        self.q_deg = np.diff(self.q_indptr)
+        self.w_table, self.w_index = weight_classes(w_q)
+        # product out-degree of (q, s) = deg_T(q) · |δ(s, L(q))|, and per label class the sum over s
+        self.per_class = self.t_deg.reshape(len(self.letters), k).sum(axis=1) if k else np.zeros(0, dtype=np.int64)
+
+    def degrees(self, q: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Return the product out-degree of each pair ``(q[i], b[i])``."""
+        return self.q_deg[q] * self.t_deg[self.cls[q].astype(np.int64) * self.k + b]
+
+    def edges(self, flat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return (row in ``flat`` of each edge's source, target flat id, system edge) of the edges out of ``flat``.
+
+        Rows come in order; within a row the targets increase (system edges are sorted by target,
+        automaton successors sorted), so the CSR needs no sort.
+        """
+        q, b = np.divmod(flat, self.k)
+        row, edge = expand_rows(self.q_indptr[q], self.q_deg[q])
+        key = self.cls[q[row]].astype(np.int64) * self.k + b[row]
+        row2, succ = expand_rows(self.t_indptr[key], self.t_deg[key])
+        edge = edge[row2]
+        return row[row2], self.dst_q[edge] * self.k + self.t_dst[succ], edge
+
+    def chunks(self, flat: np.ndarray, degree: np.ndarray) -> list[tuple[int, int]]:
+        """Split ``flat`` into ranges of about ``CHUNK_EDGES`` out-edges (one vertex at least)."""
+        ends = np.cumsum(degree)
+        out, start = [], 0
+        while start < len(flat):
+            base = int(ends[start - 1]) if start else 0
+            stop = max(start + 1, int(np.searchsorted(ends, base + CHUNK_EDGES, "right")))
+            out.append((start, stop))
+            start = stop
+        return out
 
 
+def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.ndarray:
+    """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product."""
+    k = joins.k
+    row, dst, _ = joins.edges(np.arange(nq * k, dtype=np.int64))
+    root = nq * k  # a super-source into the initial states
+    g = sp.csr_matrix(
+        (np.ones(len(row) + len(initial_flat), dtype=np.int8),
+         (np.concatenate([row, np.full(len(initial_flat), root)]), np.concatenate([dst, initial_flat]))),
+        shape=(root + 1, root + 1),
+    )
+    order = breadth_first_order(g, root, directed=True, return_predecessors=False)
+    return np.sort(order[order < root]).astype(np.int64)
 
 
-def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = 4_000_000) -> Product:
+def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_slots: int) -> np.ndarray:
+    """Return the sorted reachable flat ids by a frontier-at-a-time BFS (module docstring, pass 1)."""
+    k = joins.k
+    dense = nq * k <= dense_slots
+    visited = np.zeros(nq * k if dense else 0, dtype=bool)
+    seen = SortedSet()
+    frontier = unique_sorted(initial_flat)
+    if dense:
+        visited[frontier] = True
+    else:
+        seen.fresh(frontier)
+    while len(frontier):
+        q, b = np.divmod(frontier, k)
+        parts = []
+        for lo, hi in joins.chunks(frontier, joins.degrees(q, b)):
+            _, dst, _ = joins.edges(frontier[lo:hi])
+            parts.append(unique_sorted(dst[~visited[dst]]) if dense else unique_sorted(dst))
+        level = unique_sorted(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
+        if dense:
+            visited[level] = True
+            frontier = level
+        else:
+            frontier = seen.fresh(level)
+    if dense:
+        return np.flatnonzero(visited).astype(np.int64)
+    return seen.sorted()
+
+
+def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = 4_000_000,
+                  dense_slots: int = DENSE_SLOTS) -> Product:
     """Return the part of T × B reachable from ``{q0} × S0``.
 
-    When the whole product has at most ``full_edges_max`` edges they are generated in one
-    vectorized pass and the reachable part is found by one scipy BFS (no per-level overhead on
-    long, thin systems); otherwise a level-by-level frontier expansion builds only what is
-    reachable.
+    When the whole product has at most ``full_edges_max`` edges the reachable part is found by
+    one scipy BFS over all of it; otherwise by a frontier-at-a-time search whose marks are dense
+    while ``|Q|·|S| <= dense_slots`` (module docstring). Either way the edges are then written
+    once into the final arrays.
     """
     k = automaton.num_states
     nq = system.num_states
-    cls, letters = _label_classes(system)
-    t_indptr, t_dst = _automaton_table(automaton, letters)
-    t_deg = np.diff(t_indptr)
-    src_q, dst_q, w_q = system.arrays
-    q_indptr = np.zeros(nq + 1, dtype=np.int64)
-    np.cumsum(np.bincount(src_q, minlength=nq), out=q_indptr[1:])
-    q_deg = np.diff(q_indptr)
-
-    def edges_from(states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        q, b = np.divmod(states, k)
-        # join with the system edges of q ...
-        row, edge = expand_rows(q_indptr[q], q_deg[q])
-        key = cls[q[row]] * k + b[row]
-        # ... then with the automaton successors of (L(q), b)
-        row2, succ = expand_rows(t_indptr[key], t_deg[key])
-        edge = edge[row2]
-        return states[row[row2]], dst_q[edge] * k + t_dst[succ], w_q[edge]
-
-    visited = np.zeros(nq * k, dtype=bool)
+    joins = _Joins(system, automaton)
     initial_flat = np.array(sorted(system.initial * k + s for s in automaton.initial), dtype=np.int64).reshape(-1)
-    per_class = t_deg.reshape(len(letters), k).sum(axis=1) if k else np.zeros(len(letters), dtype=np.int64)
-    if k and int((q_deg * per_class[cls]).sum()) <= full_edges_max:
-        src, dst, w = edges_from(np.arange(nq * k, dtype=np.int64))
-        root = nq * k  # a super-source into the initial states
-        g = sp.csr_matrix(
-            (np.ones(len(src) + len(initial_flat)),
-             (np.concatenate([src, np.full(len(initial_flat), root)]), np.concatenate([dst, initial_flat]))),
-            shape=(root + 1, root + 1),
-        )
-        order = breadth_first_order(g, root, directed=True, return_predecessors=False)
-        visited[order[order < root]] = True
-        keep = visited[src]
-        e_src, e_dst, e_w = [src[keep]], [dst[keep]], [w[keep]]
+    if k and int((joins.q_deg * joins.per_class[joins.cls]).sum()) <= full_edges_max:
+        flat = _reachable_small(joins, nq, initial_flat)
     else:
-        frontier = initial_flat
-        visited[frontier] = True
-        e_src, e_dst, e_w = [], [], []
-        while len(frontier):
-            src, dst, w = edges_from(frontier)
-            e_src.append(src)
-            e_dst.append(dst)
-            e_w.append(w)
-            new = unique_sorted(dst[~visited[dst]])
-            visited[new] = True
-            frontier = new
+        flat = _reachable_levels(joins, nq, initial_flat, dense_slots)
+    return _assemble(joins, system, automaton, pi, flat, initial_flat)
 
-    flat = np.flatnonzero(visited).astype(np.int64)
-    del visited
-    n = len(flat)
-    # int32 where the numbers fit: the product's arrays are most of the engine's memory
-    index_dtype = np.int32 if 2 * n + 2 < 2**31 else np.int64
-    none = [np.zeros(0, dtype=np.int64)]
-    src = np.searchsorted(flat, np.concatenate(e_src or none)).astype(index_dtype)
-    del e_src
-    dst = np.searchsorted(flat, np.concatenate(e_dst or none)).astype(index_dtype)
-    del e_dst
-    w = np.concatenate(e_w or none)
-    del e_w
-    # every state's edges were generated together, its targets in increasing order (system
-    # edges by target, automaton successors sorted, renumbering monotone): a stable sort by
-    # source alone orders them by (source, target)
-    order = np.argsort(src, kind="stable")
-    src, dst, w = src[order], dst[order], w[order]
-    del order
+
+def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, flat: np.ndarray,
+              initial_flat: np.ndarray) -> Product:
+    """Number the reachable flat ids ``flat`` (sorted) and write their edges (module docstring, pass 2)."""
+    k, nq, n = joins.k, system.num_states, len(flat)
+    system_of: np.ndarray = (flat // k).astype(np.int32 if nq < 2**31 else np.int64) if k else flat
+    buchi_of = (flat % k).astype(np.int32) if k else flat.astype(np.int32)
+    index_dtype = np.int32 if n < 2**31 else np.int64
+    degree = joins.degrees(system_of, buchi_of)
     indptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
-    del src
-    system_of: np.ndarray = (flat // k).astype(np.int32 if nq < 2**31 else np.int64)
-    buchi_of = (flat % k).astype(np.int32)
+    np.cumsum(degree, out=indptr[1:])
+    m = int(indptr[-1])
+    # a dense map costs 4 bytes per flat id: worth it while the whole product is not much larger
+    # than its reachable part (a binary search per target costs log n)
+    number: Any = None
+    if nq * k <= 4 * n + (1 << 20):
+        number = np.zeros(nq * k, dtype=index_dtype)
+        number[flat] = np.arange(n, dtype=index_dtype)
+    indices = np.empty(m, dtype=index_dtype)
+    weight_index = np.empty(m, dtype=joins.w_index.dtype)
+    for lo, hi in joins.chunks(flat, degree):
+        _, dst, edge = joins.edges(flat[lo:hi])
+        at = slice(int(indptr[lo]), int(indptr[hi]))
+        indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst)
+        weight_index[at] = joins.w_index[edge]
+    del number, degree
     acc = np.zeros(k, dtype=bool)
     acc[list(automaton.accepting)] = True
-    pi_cls = np.array([evaluate(pi, letter) for letter in letters], dtype=bool)
+    pi_cls = np.array([evaluate(pi, letter) for letter in joins.letters], dtype=bool)
     return Product(
         system=system_of,
         buchi=buchi_of,
         indptr=indptr,
-        indices=dst,
-        weights=w,
+        indices=indices,
+        weight_index=weight_index,
+        weight_table=joins.w_table,
         initial=np.searchsorted(flat, initial_flat),
         accepting=acc[buchi_of],
-        pi=pi_cls[cls[system_of]],
+        pi=pi_cls[joins.cls[system_of]],
         full_size=nq * k,
     )

@@ -30,7 +30,7 @@ from ..errors import ResourceLimit
 from ..systems.ts import WeightedTS
 from ..team.arrays import RobotArrays, robot_arrays
 from ..team.model import Team, TeamState
-from .arrays import unique_sorted
+from .arrays import SortedSet
 
 __all__ = ["TeamSystem", "build_team_system", "MAX_TEAM_STATES", "MAX_TEAM_EDGES"]
 
@@ -83,28 +83,6 @@ class _Keys:
         return q, r
 
 
-class _Seen:
-    """The set of keys met so far, as sorted runs merged like a binary counter (O(n log n) in all)."""
-
-    def __init__(self) -> None:
-        self.runs: list[np.ndarray] = []
-
-    def fresh(self, keys: np.ndarray) -> np.ndarray:
-        """Return the sorted distinct ``keys`` not met before, and remember them."""
-        keys = unique_sorted(keys)
-        new = np.ones(len(keys), dtype=bool)
-        for run in self.runs:
-            at = np.minimum(np.searchsorted(run, keys), len(run) - 1)
-            new &= run[at] != keys
-        keys = keys[new]
-        if len(keys):
-            self.runs.append(keys)
-        while len(self.runs) > 1 and len(self.runs[-2]) <= 2 * len(self.runs[-1]):
-            top = self.runs.pop()
-            self.runs[-1] = np.sort(np.concatenate([self.runs[-1], top]))
-        return keys
-
-
 def _successors(
     arrays: tuple[RobotArrays, ...], q: list[np.ndarray], r: list[np.ndarray], counts: list[np.ndarray],
     total: np.ndarray,
@@ -138,7 +116,7 @@ def build_team_system(team: Team, *, max_team_states: int = MAX_TEAM_STATES,
     """
     arrays = robot_arrays(team)
     keys = _Keys(arrays)
-    seen = _Seen()
+    seen = SortedSet()
     zero = np.zeros(1, dtype=np.int64)
     frontier = seen.fresh(keys.encode([zero + q for q, _ in team.initial], [zero] * team.size))
     levels = [frontier]
