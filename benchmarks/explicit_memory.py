@@ -3,12 +3,15 @@
     .venv/bin/python benchmarks/explicit_memory.py --size 256 --mission A
     .venv/bin/python benchmarks/explicit_memory.py --size 512 --mission A --density 0.015625   # sparse lots
     PYTHONPATH=OTHER_CHECKOUT .venv/bin/python benchmarks/explicit_memory.py ...   # the same on other code
+    .venv/bin/python benchmarks/explicit_memory.py --size 1024 --product-only   # the product construction alone
 
 Builds the grid system and translates the mission first, then records the process's peak RSS
 before and after ``symplan.explicit.solve``. The engine's share is the growth of the peak
 during the solve (the system itself — Python tuples of states and edges — is the caller's);
 printed per reachable product state, with the phase times and the optimum. One run per process,
-so the peaks of earlier runs do not hide this one's.
+so the peaks of earlier runs do not hide this one's. ``--product-only`` runs only
+``build_product``: the peak growth of the construction and the bytes the finished product's
+arrays hold, per reachable state (what the engine keeps whatever search runs on it).
 """
 
 from __future__ import annotations
@@ -41,6 +44,7 @@ def main() -> None:
     ap.add_argument("--cost", default="suffix")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-pairs", type=int, default=None, help="the engine's max_pairs option (default: its own)")
+    ap.add_argument("--product-only", action="store_true", help="build the product only, no search")
     args = ap.parse_args()
     options = {} if args.max_pairs is None else {"max_pairs": args.max_pairs}
     m = mission(args.mission)
@@ -50,6 +54,9 @@ def main() -> None:
     automaton = translate(m.formula)
     build = time.perf_counter() - t
     before = peak_mb()
+    if args.product_only:
+        product_only(args, system, automaton, m.pi, before)
+        return
     t, cpu = time.perf_counter(), time.process_time()
     lasso = solve(system, automaton, m.pi, args.cost, **options)
     wall, cpu = time.perf_counter() - t, time.process_time() - cpu
@@ -67,6 +74,34 @@ def main() -> None:
     print(f"| {args.size} | {n:,} | {lasso.cost} | {lasso.stats['backend']} | {seconds['product']:.2f} "
           f"| {seconds['search']:.2f} | {seconds['witness']:.2f} | {wall:.2f} | {cpu:.2f} | {before:.0f} | {after:.0f} "
           f"| {(after - before) * 2**20 / max(n, 1):.0f} |")
+
+
+def product_only(args: argparse.Namespace, system: object, automaton: object, pi: object, before: float) -> None:
+    import numpy as np
+
+    import symplan
+    from symplan.explicit.product import build_product
+
+    t, cpu = time.perf_counter(), time.process_time()
+    prod = build_product(system, automaton, pi)  # type: ignore[arg-type]
+    wall, cpu = time.perf_counter() - t, time.process_time() - cpu
+    after = peak_mb()
+    n = prod.num_vertices
+    held = sum(int(a.nbytes) for a in vars_of(prod) if isinstance(a, np.ndarray))
+    print(f"code: {Path(symplan.__file__).parent}")
+    print(f"machine: {platform.machine()} python {platform.python_version()}; grid {args.size}² mission {args.mission} "
+          f"density {args.density}; product only")
+    print("| N | reachable product states | product edges | product s | product CPU s | peak RSS before MB "
+          "| peak RSS after MB | peak growth bytes / state | arrays held bytes / state |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print(f"| {args.size} | {n:,} | {prod.num_edges:,} | {wall:.2f} | {cpu:.2f} | {before:.0f} | {after:.0f} "
+          f"| {(after - before) * 2**20 / max(n, 1):.0f} | {held / max(n, 1):.1f} |")
+
+
+def vars_of(prod: object) -> list[object]:
+    """The product's attributes (a dataclass or a slotted class, whichever the code under test has)."""
+    names = getattr(prod, "__slots__", None) or list(vars(prod))
+    return [getattr(prod, name) for name in names]
 
 
 if __name__ == "__main__":

@@ -48,7 +48,7 @@ __all__ = ["Product", "build_product", "DENSE_SLOTS", "CHUNK_EDGES"]
 DENSE_SLOTS = 1 << 27
 
 #: Product edges generated at once while searching or filling (about 40 bytes each in flight).
-CHUNK_EDGES = 1 << 21
+CHUNK_EDGES = 1 << 18
 
 
 class Product:
@@ -172,11 +172,11 @@ class _Joins:
         edge = edge[row2]
         return row[row2], self.dst_q[edge] * self.k + self.t_dst[succ], edge
 
-    def chunks(self, flat: np.ndarray, degree: np.ndarray) -> list[tuple[int, int]]:
-        """Split ``flat`` into ranges of about ``CHUNK_EDGES`` out-edges (one vertex at least)."""
-        ends = np.cumsum(degree)
+    @staticmethod
+    def chunks(ends: np.ndarray) -> list[tuple[int, int]]:
+        """Split rows with cumulative out-degrees ``ends`` into ranges of about ``CHUNK_EDGES`` edges."""
         out, start = [], 0
-        while start < len(flat):
+        while start < len(ends):
             base = int(ends[start - 1]) if start else 0
             stop = max(start + 1, int(np.searchsorted(ends, base + CHUNK_EDGES, "right")))
             out.append((start, stop))
@@ -185,17 +185,26 @@ class _Joins:
 
 
 def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.ndarray:
-    """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product."""
+    """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product.
+
+    The whole product is written as CSR over flat ids (int32 targets, no edge list), with one
+    extra row: a super-source into the initial states.
+    """
     k = joins.k
-    row, dst, _ = joins.edges(np.arange(nq * k, dtype=np.int64))
-    root = nq * k  # a super-source into the initial states
-    g = sp.csr_matrix(
-        (np.ones(len(row) + len(initial_flat), dtype=np.int8),
-         (np.concatenate([row, np.full(len(initial_flat), root)]), np.concatenate([dst, initial_flat]))),
-        shape=(root + 1, root + 1),
-    )
+    root = nq * k
+    everything = np.arange(root, dtype=np.int64)
+    degree = joins.degrees(*np.divmod(everything, k))
+    indptr = np.zeros(root + 2, dtype=np.int64)
+    np.cumsum(degree, out=indptr[1:root + 1])
+    indptr[-1] = indptr[-2] + len(initial_flat)
+    indices = np.empty(int(indptr[-1]), dtype=np.int32 if root < 2**31 else np.int64)
+    for lo, hi in joins.chunks(indptr[1:root + 1]):
+        _, dst, _ = joins.edges(everything[lo:hi])
+        indices[indptr[lo]:indptr[hi]] = dst
+    indices[indptr[root]:] = initial_flat
+    g = sp.csr_matrix((np.ones(len(indices), dtype=np.int8), indices, indptr), shape=(root + 1, root + 1))
     order = breadth_first_order(g, root, directed=True, return_predecessors=False)
-    return np.sort(order[order < root]).astype(np.int64)
+    return _narrow(np.sort(order[order < root]), root)
 
 
 def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_slots: int) -> np.ndarray:
@@ -212,7 +221,7 @@ def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_sl
     while len(frontier):
         q, b = np.divmod(frontier, k)
         parts = []
-        for lo, hi in joins.chunks(frontier, joins.degrees(q, b)):
+        for lo, hi in joins.chunks(np.cumsum(joins.degrees(q, b))):
             _, dst, _ = joins.edges(frontier[lo:hi])
             parts.append(unique_sorted(dst[~visited[dst]]) if dense else unique_sorted(dst))
         level = unique_sorted(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
@@ -221,9 +230,12 @@ def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_sl
             frontier = level
         else:
             frontier = seen.fresh(level)
-    if dense:
-        return np.flatnonzero(visited).astype(np.int64)
-    return seen.sorted()
+    return _narrow(np.flatnonzero(visited) if dense else seen.sorted(), nq * k)
+
+
+def _narrow(flat: np.ndarray, slots: int) -> np.ndarray:
+    """Return flat ids as int32 when every flat id fits (half the bytes while the product is assembled)."""
+    return flat.astype(np.int32 if slots < 2**31 else np.int64)
 
 
 def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = 4_000_000,
@@ -253,9 +265,12 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
     system_of: np.ndarray = (flat // k).astype(np.int32 if nq < 2**31 else np.int64) if k else flat
     buchi_of = (flat % k).astype(np.int32) if k else flat.astype(np.int32)
     index_dtype = np.int32 if n < 2**31 else np.int64
-    degree = joins.degrees(system_of, buchi_of)
+    # the row pointer is the prefix sum of deg_T(q) · |δ(s, L(q))|, computed in place
     indptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(degree, out=indptr[1:])
+    step = max(1, CHUNK_EDGES // 4)
+    for lo in range(0, n, step):
+        indptr[lo + 1:lo + step + 1] = joins.degrees(system_of[lo:lo + step], buchi_of[lo:lo + step])
+    np.cumsum(indptr, out=indptr)
     m = int(indptr[-1])
     # a dense map costs 4 bytes per flat id: worth it while the whole product is not much larger
     # than its reachable part (a binary search per target costs log n)
@@ -265,12 +280,12 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
         number[flat] = np.arange(n, dtype=index_dtype)
     indices = np.empty(m, dtype=index_dtype)
     weight_index = np.empty(m, dtype=joins.w_index.dtype)
-    for lo, hi in joins.chunks(flat, degree):
-        _, dst, edge = joins.edges(flat[lo:hi])
+    for lo, hi in joins.chunks(indptr[1:]):
+        _, dst, edge = joins.edges(flat[lo:hi].astype(np.int64))
         at = slice(int(indptr[lo]), int(indptr[hi]))
         indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst)
         weight_index[at] = joins.w_index[edge]
-    del number, degree
+    del number
     acc = np.zeros(k, dtype=bool)
     acc[list(automaton.accepting)] = True
     pi_cls = np.array([evaluate(pi, letter) for letter in joins.letters], dtype=bool)
@@ -281,7 +296,7 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
         indices=indices,
         weight_index=weight_index,
         weight_table=joins.w_table,
-        initial=np.searchsorted(flat, initial_flat),
+        initial=np.searchsorted(flat, initial_flat).astype(np.int64),
         accepting=acc[buchi_of],
         pi=pi_cls[joins.cls[system_of]],
         full_size=nq * k,
