@@ -245,7 +245,8 @@ def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_
     When the whole product has at most ``full_edges_max`` edges the reachable part is found by
     one scipy BFS over all of it; otherwise by a frontier-at-a-time search whose marks are dense
     while ``|Q|·|S| <= dense_slots`` (module docstring). Either way the edges are then written
-    once into the final arrays.
+    once into the final arrays, their targets numbered by a dense map while ``|Q|·|S|`` is at
+    most ``dense_slots`` and about four times the reachable part, else by binary search.
     """
     k = automaton.num_states
     nq = system.num_states
@@ -255,11 +256,15 @@ def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_
         flat = _reachable_small(joins, nq, initial_flat)
     else:
         flat = _reachable_levels(joins, nq, initial_flat, dense_slots)
-    return _assemble(joins, system, automaton, pi, flat, initial_flat)
+    # a dense map costs 4 bytes per flat id: worth it while the whole product is not much larger
+    # than its reachable part (a binary search per target costs log n)
+    slots = nq * k
+    dense_map = slots <= dense_slots and slots <= 4 * len(flat) + (1 << 20)
+    return _assemble(joins, system, automaton, pi, flat, initial_flat, dense_map)
 
 
 def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, flat: np.ndarray,
-              initial_flat: np.ndarray) -> Product:
+              initial_flat: np.ndarray, dense_map: bool) -> Product:
     """Number the reachable flat ids ``flat`` (sorted) and write their edges (module docstring, pass 2)."""
     k, nq, n = joins.k, system.num_states, len(flat)
     system_of: np.ndarray = (flat // k).astype(np.int32 if nq < 2**31 else np.int64) if k else flat
@@ -272,10 +277,8 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
         indptr[lo + 1:lo + step + 1] = joins.degrees(system_of[lo:lo + step], buchi_of[lo:lo + step])
     np.cumsum(indptr, out=indptr)
     m = int(indptr[-1])
-    # a dense map costs 4 bytes per flat id: worth it while the whole product is not much larger
-    # than its reachable part (a binary search per target costs log n)
     number: Any = None
-    if nq * k <= 4 * n + (1 << 20):
+    if dense_map:
         number = np.zeros(nq * k, dtype=index_dtype)
         number[flat] = np.arange(n, dtype=index_dtype)
     indices = np.empty(m, dtype=index_dtype)
