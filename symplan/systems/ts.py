@@ -124,10 +124,14 @@ class WeightedTS:
         """
         if not self.edges:
             return (), Fraction(1)
-        den = math.lcm(*(w.denominator for _, _, w in self.edges))
-        nums = [int(w * den) for _, _, w in self.edges]
-        g = math.gcd(*nums)
-        return tuple(v // g for v in nums), Fraction(g, den)
+        # Fraction arithmetic per edge cost ~2 µs (22 s on a 12.6M-edge grid); systems share a
+        # few weight objects, so the scaling runs once per distinct object, the edges map by id
+        weights = [e[2] for e in self.edges]
+        distinct = {id(w): w for w in weights}
+        den = math.lcm(*(w.denominator for w in distinct.values()))
+        g = math.gcd(*(int(w * den) for w in distinct.values()))
+        scaled = {key: int(w * den) // g for key, w in distinct.items()}
+        return tuple([scaled[id(w)] for w in weights]), Fraction(g, den)
 
     @cached_property
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
