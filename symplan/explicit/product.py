@@ -103,10 +103,6 @@ class Product:
         """Return the source vertex of every CSR edge (the COO row array)."""
         return np.repeat(np.arange(self.num_vertices, dtype=np.int64), np.diff(self.indptr))
 
-    def nbytes(self) -> int:
-        """Return the bytes the product's arrays hold (the weight table's Python ints not counted)."""
-        return sum(int(getattr(self, name).nbytes) for name in self.__slots__ if name != "full_size")
-
 
 def _label_classes(system: WeightedTS) -> tuple[np.ndarray, list[frozenset[str]]]:
     """Group the system's states by label set; classes are numbered in sorted label order."""
