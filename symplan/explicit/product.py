@@ -26,6 +26,11 @@ numpy per frontier or per chunk of vertices, with no Python object per state or 
 Weights are stored once per *distinct* integer weight (``weight_table``) and per edge as the
 narrowest unsigned index into it (``weight_index``, one byte on road grids): most systems have
 few distinct weights, and the weights were the widest per-edge array.
+
+The searches read the product through ``Product``'s accessors: ``weights`` (materialized per
+access), ``edge_sources``, ``reverse`` (the edges into each vertex, by a counting pass) and
+``strong_components`` (with which components hold a cycle), the last two without any int64
+array per edge.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import breadth_first_order
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..automata.buchi import Buchi
 from ..ltl.syntax import FALSE, Formula, evaluate
@@ -103,6 +108,67 @@ class Product:
         """Return the source vertex of every CSR edge (the COO row array)."""
         return np.repeat(np.arange(self.num_vertices, dtype=np.int64), np.diff(self.indptr))
 
+    def reverse(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the edges into each vertex as CSR: ``(indptr, sources, weight_index)``, sources increasing.
+
+        ``indptr`` is int64 [n + 1]; ``sources`` has ``indices``' dtype and ``weight_index`` the
+        product's, so the reverse graph costs what the forward one does. Built by a counting
+        pass a chunk of source vertices at a time (no argsort of all m edges, whose int64
+        permutation alone would be 8 bytes per edge).
+        """
+        n, m = self.num_vertices, self.num_edges
+        indptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(self.indices, minlength=n), out=indptr[1:])
+        sources = np.empty(m, dtype=self.indices.dtype)
+        weight_index = np.empty(m, dtype=self.weight_index.dtype)
+        fill = indptr[:-1].copy()  # the next free slot of each target's row
+        for lo, hi in _chunks(self.indptr[1:]):
+            e0, e1 = int(self.indptr[lo]), int(self.indptr[hi])
+            order = np.argsort(self.indices[e0:e1], kind="stable")  # by target, sources kept in order
+            target = self.indices[e0:e1][order]
+            first = np.ones(len(target), dtype=bool)
+            np.not_equal(target[1:], target[:-1], out=first[1:])
+            runs = np.flatnonzero(first)
+            counts = np.diff(np.append(runs, len(target)))
+            at = fill[target] + (np.arange(len(target)) - np.repeat(runs, counts))
+            src = np.repeat(np.arange(lo, hi, dtype=sources.dtype), np.diff(self.indptr[lo:hi + 1]))
+            sources[at] = src[order]
+            weight_index[at] = self.weight_index[e0:e1][order]
+            fill[target[runs]] += counts
+        return indptr, sources, weight_index
+
+    def strong_components(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return ``(component, cyclic)``: each vertex's strongly connected component, and per component
+        whether it holds a cycle (two vertices or more, or a self-loop).
+
+        Reads no per-edge array beyond the float64 copy scipy's search makes itself: whether a
+        component is cyclic comes from its size and the self-loops, not from comparing the
+        components of every edge's ends.
+        """
+        n = self.num_vertices
+        if n == 0:
+            return np.zeros(0, dtype=np.int32), np.zeros(0, dtype=bool)
+        g = sp.csr_matrix((np.ones(self.num_edges), self.indices, self.indptr), shape=(n, n))
+        count, comp = connected_components(g, directed=True, connection="strong")
+        del g
+        cyclic = np.bincount(comp, minlength=count) >= 2
+        for lo, hi in _chunks(self.indptr[1:]):
+            e0, e1 = int(self.indptr[lo]), int(self.indptr[hi])
+            src = np.repeat(np.arange(lo, hi, dtype=np.int64), np.diff(self.indptr[lo:hi + 1]))
+            cyclic[comp[src[self.indices[e0:e1] == src]]] = True
+        return comp, cyclic
+
+
+def _chunks(ends: np.ndarray) -> list[tuple[int, int]]:
+    """Split rows with cumulative out-degrees ``ends`` into ranges of about ``CHUNK_EDGES`` edges (one row at least)."""
+    out, start = [], 0
+    while start < len(ends):
+        base = int(ends[start - 1]) if start else 0
+        stop = max(start + 1, int(np.searchsorted(ends, base + CHUNK_EDGES, "right")))
+        out.append((start, stop))
+        start = stop
+    return out
+
 
 def _label_classes(system: WeightedTS) -> tuple[np.ndarray, list[frozenset[str]]]:
     """Group the system's states by label set; classes are numbered in sorted label order."""
@@ -168,18 +234,6 @@ class _Joins:
         edge = edge[row2]
         return row[row2], self.dst_q[edge] * self.k + self.t_dst[succ], edge
 
-    @staticmethod
-    def chunks(ends: np.ndarray) -> list[tuple[int, int]]:
-        """Split rows with cumulative out-degrees ``ends`` into ranges of about ``CHUNK_EDGES`` edges."""
-        out, start = [], 0
-        while start < len(ends):
-            base = int(ends[start - 1]) if start else 0
-            stop = max(start + 1, int(np.searchsorted(ends, base + CHUNK_EDGES, "right")))
-            out.append((start, stop))
-            start = stop
-        return out
-
-
 def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.ndarray:
     """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product.
 
@@ -194,7 +248,7 @@ def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.nda
     np.cumsum(degree, out=indptr[1:root + 1])
     indptr[-1] = indptr[-2] + len(initial_flat)
     indices = np.empty(int(indptr[-1]), dtype=np.int32 if root < 2**31 else np.int64)
-    for lo, hi in joins.chunks(indptr[1:root + 1]):
+    for lo, hi in _chunks(indptr[1:root + 1]):
         _, dst, _ = joins.edges(everything[lo:hi])
         indices[indptr[lo]:indptr[hi]] = dst
     indices[indptr[root]:] = initial_flat
@@ -217,7 +271,7 @@ def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_sl
     while len(frontier):
         q, b = np.divmod(frontier, k)
         parts = []
-        for lo, hi in joins.chunks(np.cumsum(joins.degrees(q, b))):
+        for lo, hi in _chunks(np.cumsum(joins.degrees(q, b))):
             _, dst, _ = joins.edges(frontier[lo:hi])
             parts.append(unique_sorted(dst[~visited[dst]]) if dense else unique_sorted(dst))
         level = unique_sorted(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
@@ -279,7 +333,7 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
         number[flat] = np.arange(n, dtype=index_dtype)
     indices = np.empty(m, dtype=index_dtype)
     weight_index = np.empty(m, dtype=joins.w_index.dtype)
-    for lo, hi in joins.chunks(indptr[1:]):
+    for lo, hi in _chunks(indptr[1:]):
         _, dst, edge = joins.edges(flat[lo:hi].astype(np.int64))
         at = slice(int(indptr[lo]), int(indptr[hi]))
         indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst)

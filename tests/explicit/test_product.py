@@ -140,3 +140,63 @@ def test_sorted_set_against_a_python_set():
         assert fresh.tolist() == sorted(set(keys.tolist()) - reference)
         reference |= set(keys.tolist())
     assert seen.sorted().tolist() == sorted(reference)
+
+
+def _edges_of(prod):
+    return list(zip(prod.edge_sources().tolist(), prod.indices.tolist(), prod.weights.tolist()))
+
+
+def test_reverse_lists_every_edge_into_each_vertex(monkeypatch):
+    for seed in range(60):
+        rng = random.Random(2000 + seed)
+        ts, aut = random_system(rng, 2, 20, 4), random_buchi(rng)
+        monkeypatch.setattr(product_module, "CHUNK_EDGES", rng.choice((1, 2, 5, 1 << 18)))
+        prod = build_product(ts, aut, Prop("p"))
+        indptr, sources, weight_index = prod.reverse()
+        assert sources.dtype == prod.indices.dtype and weight_index.dtype == prod.weight_index.dtype
+        n = prod.num_vertices
+        expected = [sorted((u, w) for u, v, w in _edges_of(prod) if v == t) for t in range(n)]
+        got = [list(zip(sources[indptr[t]:indptr[t + 1]].tolist(),
+                        prod.weight_table[weight_index[indptr[t]:indptr[t + 1]]].tolist())) for t in range(n)]
+        assert got == expected, seed  # sources increasing within a row, weights carried along
+
+
+def _reference_cyclic_components(prod):
+    """Vertices on a cycle, by the definition: v reaches itself by a path of one edge or more."""
+    succ = {v: set() for v in range(prod.num_vertices)}
+    for u, v, _ in _edges_of(prod):
+        succ[u].add(v)
+    on_cycle = set()
+    for v in succ:
+        seen, stack = set(), list(succ[v])
+        while stack:
+            x = stack.pop()
+            if x not in seen:
+                seen.add(x)
+                stack.extend(succ[x])
+        if v in seen:
+            on_cycle.add(v)
+    reach = {}
+    for v in succ:
+        seen, stack = {v}, [v]
+        while stack:
+            for y in succ[stack.pop()]:
+                if y not in seen:
+                    seen.add(y)
+                    stack.append(y)
+        reach[v] = seen
+    return on_cycle, reach
+
+
+def test_strong_components_and_their_cycles(monkeypatch):
+    for seed in range(80):
+        rng = random.Random(3000 + seed)
+        ts, aut = random_system(rng, 2, 14, 3), random_buchi(rng)
+        monkeypatch.setattr(product_module, "CHUNK_EDGES", rng.choice((1, 3, 1 << 18)))
+        prod = build_product(ts, aut, Prop("p"))
+        comp, cyclic = prod.strong_components()
+        on_cycle, reach = _reference_cyclic_components(prod)
+        for u in range(prod.num_vertices):
+            assert bool(cyclic[comp[u]]) == (u in on_cycle), seed
+            for v in range(prod.num_vertices):
+                assert (comp[u] == comp[v]) == (v in reach[u] and u in reach[v]), seed
