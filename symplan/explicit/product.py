@@ -336,7 +336,8 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
     for lo, hi in _chunks(indptr[1:]):
         _, dst, edge = joins.edges(flat[lo:hi].astype(np.int64))
         at = slice(int(indptr[lo]), int(indptr[hi]))
-        indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst)
+        # (dst in flat's dtype: searchsorted would otherwise copy all of flat to a common one)
+        indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst.astype(flat.dtype))
         weight_index[at] = joins.w_index[edge]
     del number
     acc = np.zeros(k, dtype=bool)
