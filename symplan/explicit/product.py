@@ -52,7 +52,8 @@ __all__ = ["Product", "build_product", "DENSE_SLOTS", "CHUNK_EDGES"]
 #: most); above, a sorted set of the flat ids met, which costs per reachable pair.
 DENSE_SLOTS = 1 << 27
 
-#: Product edges generated at once while searching or filling (about 40 bytes each in flight).
+#: Product edges generated at once while searching or filling: their temporaries (~30 MB at
+#: 256 k edges) were the construction's peak at 2**21.
 CHUNK_EDGES = 1 << 18
 
 
@@ -233,6 +234,7 @@ class _Joins:
         row2, succ = expand_rows(self.t_indptr[key], self.t_deg[key])
         edge = edge[row2]
         return row[row2], self.dst_q[edge] * self.k + self.t_dst[succ], edge
+
 
 def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.ndarray:
     """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product.
