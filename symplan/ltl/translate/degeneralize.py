@@ -22,7 +22,7 @@ from typing import Any, Callable, Sequence
 from ...errors import ResourceLimit
 
 from ...automata.limits import Work, too_many_states
-from ...automata.reduce import Graph, can_reach, sccs, scc_info
+from ...automata.reduce import Graph, scc_info, trim
 
 _SEARCH_BUDGET = 4000  # edges × marks beyond which the mark order is not searched
 _SEARCH_SHARE = 0.25  # of the work budget, beyond which ranking candidate orders stops
@@ -140,62 +140,76 @@ def drop_implied_marks(g: Graph) -> Graph:
     return g if len(keep) == g.num_marks else reorder_marks(g, keep)
 
 
-def _plain_size(
-    g: Graph, comp: list[int], good: list[bool], order: Sequence[int], enter: bool, max_states: int,
-    work: Work,
-) -> int:
-    """Return the number of useful states ``degeneralize`` would build for this order and policy.
+class _PlainSizes:
+    """Size the plain degeneralization of one trimmed ``g`` for many mark orders, cheaply.
 
-    The same construction as ``degeneralize`` on integers only (no labels), then the count of
-    states that reach an accepting cycle: the cheap score the search ranks candidates by.
-    Spends one step of ``work`` per edge visited.
+    The same construction as ``degeneralize`` on integers only (no labels): the cheap score
+    the search ranks candidates by. Every state it builds is useful, because ``g`` is trimmed:
+    a state in an accepting component can collect the marks in any order and come back to
+    the accepting level, and a state elsewhere reaches such a component; so the score is the
+    number of states built, with no search for accepting cycles. What does not depend on the
+    order (each edge's kind, the entry targets) is worked out once here.
     """
-    n = len(order)
-    table: dict[int, int] = {}  # only the mark sets on edges: there may be 2^n others
-    out: list[list[tuple[int, int]]] = [[] for _ in range(g.num_states)]
-    for s, _, m, d in g.edges:
-        if m not in table:
-            table[m] = sum(1 << i for i, k in enumerate(order) if m >> k & 1)
-        out[s].append((table[m], d))
-    work.spend(len(g.edges))
-    entry = n if enter else 0
-    index: dict[tuple[int, int], int] = {}
-    first_level: dict[int, int] = {}
-    order_: list[tuple[int, int]] = []
-    succ: list[list[int]] = []
 
-    def visit(s: int, level: int) -> int:
-        i = index.get((s, level))
-        if i is None:
-            i = index[(s, level)] = len(order_)
-            if i >= max_states:
-                raise too_many_states(max_states)
-            order_.append((s, level))
-            succ.append([])
-            first_level.setdefault(s, level)
-        return i
+    def __init__(self, g: Graph, max_states: int, work: Work):
+        comp, good = scc_info(g)
+        self.g, self.max_states, self.work = g, max_states, work
+        self.n = g.num_marks
+        self.good_initial = [(s, good[comp[s]]) for s in g.initial]
+        # Per state, its edges as (marks, target, kind): 0 into a component with no accepting
+        # cycle (level 0), 1 into another accepting component (its first level), 2 inside
+        # the component (the level counter moves).
+        self.out: list[list[tuple[int, int, int]]] = [[] for _ in range(g.num_states)]
+        for s, _, m, d in g.edges:
+            kind = 0 if not good[comp[d]] else 1 if comp[d] != comp[s] else 2
+            self.out[s].append((m, d, kind))
 
-    for s in g.initial:
-        visit(s, entry if good[comp[s]] else 0)
-    k = 0
-    while k < len(order_):
-        s, level = order_[k]
-        work.spend(len(out[s]))
-        for m, d in out[s]:
-            if not good[comp[d]]:
-                j = 0
-            elif comp[d] != comp[s]:
-                j = first_level.get(d, entry)
-            else:
-                j = _next_level(level, m, n)
-            succ[k].append(visit(d, j))
-        k += 1
-    ba_comp = sccs(len(order_), succ)
-    accepting_comp = {
-        ba_comp[i] for i, (_, level) in enumerate(order_)
-        if level == n and any(ba_comp[j] == ba_comp[i] for j in succ[i])
-    }
-    return len(can_reach(succ, (i for i in range(len(order_)) if ba_comp[i] in accepting_comp)))
+    def size(self, order: Sequence[int], enter: bool) -> int:
+        """Return the number of states ``degeneralize`` would build for this order and policy.
+
+        Spends one step of ``work`` per edge of ``g`` and per edge visited.
+        """
+        n, max_states = self.n, self.max_states
+        table: dict[int, int] = {}  # only the mark sets on edges: there may be 2^n others
+        self.work.spend(len(self.g.edges))
+        entry = n if enter else 0
+        levels = n + 1
+        index: set[int] = set()  # s * levels + level
+        first_level: dict[int, int] = {}
+        queue: list[tuple[int, int]] = []
+        step: dict[tuple[int, int], int] = {}  # (level, renamed marks) -> next level
+
+        def visit(s: int, level: int) -> None:
+            key = s * levels + level
+            if key not in index:
+                if len(index) >= max_states:
+                    raise too_many_states(max_states)
+                index.add(key)
+                queue.append((s, level))
+                first_level.setdefault(s, level)
+
+        for s, good in self.good_initial:
+            visit(s, entry if good else 0)
+        k = 0
+        while k < len(queue):
+            s, level = queue[k]
+            out = self.out[s]
+            self.work.spend(len(out))
+            for m, d, kind in out:
+                if kind == 0:
+                    j = 0
+                elif kind == 1:
+                    j = first_level.get(d, entry)
+                else:
+                    r = table.get(m)
+                    if r is None:
+                        r = table[m] = sum(1 << i for i, mk in enumerate(order) if m >> mk & 1)
+                    j = step.get((level, r), -1)
+                    if j < 0:
+                        j = step[(level, r)] = _next_level(level, r, n)
+                visit(d, j)
+            k += 1
+        return len(queue)
 
 
 def _candidates(
@@ -208,11 +222,11 @@ def _candidates(
     ``work`` is used, so many marks never make it exponential.
     """
     n = g.num_marks
-    comp, good = scc_info(g)
+    sizer = _PlainSizes(g, max_states, work)
     natural = tuple(range(n))
 
     def size(order: Sequence[int], enter: bool = False) -> int:
-        return _plain_size(g, comp, good, order, enter, max_states, work)
+        return sizer.size(order, enter)
 
     def affordable() -> bool:
         return work.share(_SEARCH_SHARE)
@@ -257,7 +271,7 @@ def degeneralize_best(
         work = Work(max_states)
     if g.accepting is not None:
         return finish(g)
-    g = drop_implied_marks(g)
+    g = trim(drop_implied_marks(g))  # as built (trim keeps a trimmed g as it is): _PlainSizes needs it
     best = None
     seen = set()
     finished_edges = 0

@@ -1,0 +1,55 @@
+"""The translator's shortcuts: each must leave the automaton (or the score it is chosen by) as it was."""
+
+from __future__ import annotations
+
+import random
+from itertools import permutations
+
+import pytest
+
+from symplan.automata.limits import Work
+from symplan.automata.reduce import Graph, new_manager, simulation_reduce, trim
+from symplan.ltl.normal import nnf, simplify
+from symplan.ltl.parse import parse
+from symplan.ltl.syntax import Formula, props
+from symplan.ltl.translate import split_globally
+from symplan.ltl.translate.alternating import build_alternating
+from symplan.ltl.translate.degeneralize import _PlainSizes, degeneralize, drop_implied_marks, reorder_marks
+from symplan.ltl.translate.generalized import build_generalized
+from symplan.workloads.cases import load_missions
+
+from ltl_random import random_formula
+
+MISSIONS = {m.case: m.formula for m in load_missions().cases}
+
+
+def reduced_generalized(f: Formula) -> Graph:
+    """Return the generalized automaton the translator degeneralizes (as ``translate`` builds it)."""
+    ap = tuple(sorted(props(f)))
+    g0 = split_globally(nnf(simplify(nnf(f))))
+    bdd = new_manager(ap)
+    gba = build_generalized(build_alternating(g0, ap, bdd, 5000), 5000)
+    g = Graph(bdd, ap, len(gba.states), gba.initial, gba.edges, gba.num_marks, None)
+    return trim(drop_implied_marks(simulation_reduce(g, reverse=False)))
+
+
+def formulas() -> list[Formula]:
+    rng = random.Random(11)
+    out = [parse(t) for t in MISSIONS.values()]
+    out += [parse("GF a & GF b & G(a -> X(!a U b))"), parse("G(a -> F b) & G(c -> F d) & GF e")]
+    out += [random_formula(rng, ("a", "b", "c"), rng.randint(2, 4)) for _ in range(60)]
+    return out
+
+
+@pytest.mark.parametrize("f", formulas(), ids=str)
+def test_plain_size_is_the_trimmed_plain_degeneralization(f):
+    # The ranking counts the states the plain construction builds; on a trimmed generalized
+    # automaton every one of them is useful, so the count is the size trim leaves.
+    g = reduced_generalized(f)
+    if g.num_marks == 0 or g.num_states == 0:
+        return
+    sizer = _PlainSizes(g, 5000, Work(5000))
+    for order in list(permutations(range(g.num_marks)))[:12]:
+        for enter in (False, True):
+            h = degeneralize(reorder_marks(g, order), 5000, enter)
+            assert sizer.size(order, enter) == h.num_states == trim(h).num_states, (order, enter)
