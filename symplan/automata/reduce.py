@@ -37,7 +37,7 @@ from ..ltl.syntax import (
 from .bddvars import aux, prop_index, prop_of_var
 from .buchi import Buchi
 from .limits import Work
-from .simulation import TooCostly, simulation_classes
+from .simulation import SimulationMemo, TooCostly, simulation_classes
 
 __all__ = [
     "Graph", "new_manager", "from_buchi", "to_buchi", "trim", "merge_parallel", "sccs", "scc_info",
@@ -437,7 +437,9 @@ def quotient(g: Graph, cls: Sequence[int]) -> Graph:
     ))
 
 
-def direct_reduce(g: Graph, work: Work | None = None, given_up: set[str] | None = None) -> Graph:
+def direct_reduce(
+    g: Graph, work: Work | None = None, given_up: set[str] | None = None, memo: SimulationMemo | None = None,
+) -> Graph:
     """Quotient by direct-simulation equivalence, then prune edges and initial states it dominates.
 
     An edge loses the letters that an edge to a state simulating its target reads with at
@@ -445,13 +447,14 @@ def direct_reduce(g: Graph, work: Work | None = None, given_up: set[str] | None 
     of GF p1 & … & GF pn has 2^n disjoint edges); each comparison is a step of ``work``.
     When the simulation is too costly (``simulation.TooCostly``) ``g`` is returned as it is
     and "direct" is added to ``given_up``; a "direct" already there skips the attempt.
+    ``memo`` is passed to ``simulation.simulation_classes``.
     """
     if given_up is not None and "direct" in given_up:
         return g
     bdd = g.bdd
     sig = _acceptance_sig(g, aux("acc"))
     try:
-        cls, above = simulation_classes(bdd, g.num_states, g.edges, g.num_marks, sig, work)
+        cls, above = simulation_classes(bdd, g.num_states, g.edges, g.num_marks, sig, work, memo)
     except TooCostly:
         if given_up is not None:
             given_up.add("direct")
@@ -500,10 +503,12 @@ def direct_reduce(g: Graph, work: Work | None = None, given_up: set[str] | None 
     return replace(q, edges=tuple(edges), initial=tuple(init))
 
 
-def reverse_reduce(g: Graph, work: Work | None = None, given_up: set[str] | None = None) -> Graph:
+def reverse_reduce(
+    g: Graph, work: Work | None = None, given_up: set[str] | None = None, memo: SimulationMemo | None = None,
+) -> Graph:
     """Quotient by reverse-simulation equivalence (same initial status, same acceptance).
 
-    ``given_up`` as for ``direct_reduce``, with "reverse".
+    ``given_up`` and ``memo`` as for ``direct_reduce``, with "reverse".
     """
     if given_up is not None and "reverse" in given_up:
         return g
@@ -518,7 +523,7 @@ def reverse_reduce(g: Graph, work: Work | None = None, given_up: set[str] | None
     edges += [(i, init_flag, (1 << g.num_marks) - 1, n) for i in g.initial]
     sig = _acceptance_sig(g, aux("acc")) + [bdd.false]
     try:
-        cls, _ = simulation_classes(bdd, n + 1, edges, g.num_marks, sig, work)
+        cls, _ = simulation_classes(bdd, n + 1, edges, g.num_marks, sig, work, memo)
     except TooCostly:
         if given_up is not None:
             given_up.add("reverse")
@@ -551,7 +556,7 @@ def set_transient_acceptance(g: Graph, accepting: bool) -> Graph:
 
 def simulation_reduce(
     g: Graph, rounds: int = 4, reverse: bool = True, work: Work | None = None,
-    given_up: set[str] | None = None,
+    given_up: set[str] | None = None, memo: SimulationMemo | None = None,
 ) -> Graph:
     """Alternate direct (and, if ``reverse``, reverse) simulation reductions and trimming until
     nothing changes. Each round simulates with the transient states (or edges) non-accepting;
@@ -567,20 +572,22 @@ def simulation_reduce(
     ResourceLimit when it runs out. A simulation whose signatures outgrow their node budget
     (``simulation.TooCostly``) is given up, and not tried again in later rounds (nor in later
     calls sharing the set ``given_up``: the translator's candidate degeneralizations are alike).
+    Calls sharing a ``memo`` (``simulation.simulation_classes``) compute a simulation of the
+    same automaton once.
     """
     given_up = set() if given_up is None else given_up
     g = trim(merge_parallel(g))
     for _ in range(rounds):
         before = (g.num_states, len(g.edges))
-        g = trim(direct_reduce(set_transient_acceptance(g, False), work, given_up))
+        g = trim(direct_reduce(set_transient_acceptance(g, False), work, given_up, memo))
         if reverse:
-            g = trim(reverse_reduce(g, work, given_up))
+            g = trim(reverse_reduce(g, work, given_up, memo))
         if g.accepting is not None:
             lifted = set_transient_acceptance(g, True)
             if lifted is not g:  # there are transient states
-                g = trim(direct_reduce(lifted, work, given_up))
+                g = trim(direct_reduce(lifted, work, given_up, memo))
                 if reverse:
-                    g = trim(reverse_reduce(g, work, given_up))
+                    g = trim(reverse_reduce(g, work, given_up, memo))
                 g = set_transient_acceptance(g, False)
         if (g.num_states, len(g.edges)) == before:
             break

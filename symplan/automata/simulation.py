@@ -15,7 +15,7 @@ from typing import Any, Sequence
 from .bddvars import aux
 from .limits import Work
 
-__all__ = ["simulation_classes", "TooCostly", "SIGNATURE_NODES", "SIMULATION_STEPS"]
+__all__ = ["simulation_classes", "SimulationMemo", "TooCostly", "SIGNATURE_NODES", "SIMULATION_STEPS"]
 
 Bdd = Any  # a dd Function
 # A round's signatures may take this many BDD nodes per edge (and at least the floor) before
@@ -34,6 +34,11 @@ SIMULATION_STEPS = (200, 100_000)
 _SIZE_EVERY = 8  # unions between two readings of a signature's size
 _CHARGE_EVERY = 64  # edges of one state between two charges of its signature's size
 _SIFT_ABOVE_MARKS = 6  # more marks than this: let CUDD reorder while signatures are built
+
+
+# What simulation_classes computed, by its arguments: the classes, the classes above each, and
+# the steps it took.
+SimulationMemo = dict[tuple[Any, ...], tuple[tuple[int, ...], tuple[frozenset[int], ...], int]]
 
 
 class TooCostly(Exception):
@@ -57,6 +62,7 @@ def simulation_classes(
     num_marks: int,
     state_sig: Sequence[Bdd],
     work: Work | None = None,
+    memo: SimulationMemo | None = None,
 ) -> tuple[list[int], list[set[int]]]:
     """Return ``(cls, above)``: the class of each state and, per class, the classes that simulate it.
 
@@ -69,9 +75,24 @@ def simulation_classes(
     as it grows. Raises ``TooCostly`` when a round's signatures pass ``SIGNATURE_NODES`` or
     the simulation's steps pass ``SIMULATION_STEPS`` (callers then skip the reduction), and
     ResourceLimit when ``work`` runs out.
+
+    With a ``memo`` (one per BDD manager and translation), a simulation asked again of the same
+    automaton (the translator's candidate degeneralizations and the rounds of a reduction
+    often meet the same one) returns what it returned, charging ``work`` the steps it took
+    then; where those steps no longer fit its budget it is computed again, as without a memo.
     """
     if num_states == 1:  # nothing to compare: the one state simulates itself
         return [0], [{0}]
+    key = None
+    if memo is not None and num_marks <= _SIFT_ABOVE_MARKS:  # no reordering: nothing else changes
+        key = (num_states, tuple(edges), num_marks, tuple(state_sig))
+        known = memo.get(key)
+        if known is not None:
+            cls, above, steps = known
+            budget = _Steps(work, len(edges) + num_states)
+            if steps <= budget.limit:
+                budget.spend(steps)
+                return list(cls), [set(a) for a in above]
     mark_vars = _vars(bdd, "m", num_marks)
     # A signature relates an edge's marks to its label: for GF p1 & … & GF pn the marks must
     # sit beside the labels, for p0 U (p1 U … U p19) above them, else a signature takes
@@ -80,7 +101,11 @@ def simulation_classes(
     # marks the blow-up is at most 2^marks and sifting costs more than it saves (u-left n=7:
     # 0.3 s without, 0.5 s with).
     if num_marks <= _SIFT_ABOVE_MARKS:
-        return _classes(bdd, num_states, edges, num_marks, state_sig, work, mark_vars)
+        steps = _Steps(work, len(edges) + num_states)
+        cls, above = _refine(bdd, num_states, edges, num_marks, state_sig, steps, mark_vars)
+        if key is not None and memo is not None:
+            memo[key] = (tuple(cls), tuple(frozenset(a) for a in above), steps.used)
+        return cls, above
     saved = sorted(bdd.vars, key=bdd.level_of_var)
     bdd.configure(reordering=True)
     try:

@@ -7,8 +7,10 @@ from itertools import permutations
 
 import pytest
 
+from symplan.automata.bddvars import aux
 from symplan.automata.limits import Work
-from symplan.automata.reduce import Graph, new_manager, simulation_reduce, trim
+from symplan.automata.reduce import Graph, _acceptance_sig, new_manager, simulation_reduce, trim
+from symplan.automata.simulation import SimulationMemo, TooCostly, simulation_classes
 from symplan.ltl.normal import nnf, simplify
 from symplan.ltl.parse import parse
 from symplan.ltl.syntax import Formula, props
@@ -53,3 +55,23 @@ def test_plain_size_is_the_trimmed_plain_degeneralization(f):
         for enter in (False, True):
             h = degeneralize(reorder_marks(g, order), 5000, enter)
             assert sizer.size(order, enter) == h.num_states == trim(h).num_states, (order, enter)
+
+
+def test_a_remembered_simulation_returns_and_charges_what_it_did():
+    g = trim(degeneralize(reduced_generalized(parse(MISSIONS["E"])), 5000))
+    sig = _acceptance_sig(g, aux("acc"))
+    memo: SimulationMemo = {}
+    spent = []
+    results = []
+    for _ in range(2):
+        work = Work(5000)
+        results.append(simulation_classes(g.bdd, g.num_states, g.edges, g.num_marks, sig, work, memo))
+        spent.append(work.used)
+    assert len(memo) == 1
+    assert results[0] == results[1] == simulation_classes(g.bdd, g.num_states, g.edges, g.num_marks, sig)
+    assert spent[0] == spent[1] > 0
+    # Too little work left for the steps it took: computed again (and given up), as without a memo.
+    work = Work(5000)
+    work.used = work.limit - 2 * spent[0] + 2
+    with pytest.raises(TooCostly):
+        simulation_classes(g.bdd, g.num_states, g.edges, g.num_marks, sig, work, memo)

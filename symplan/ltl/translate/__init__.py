@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from ...automata.buchi import Buchi
 from ...automata.limits import Work
+from ...automata.simulation import SimulationMemo
 from ...errors import ResourceLimit
 from ...automata.reduce import (
     Graph, clear_rejecting_marks, clear_transient_marks, new_manager, simulation_reduce, to_buchi, trim,
@@ -113,7 +114,8 @@ def _translate(formula: Formula, max_states: int, simplify: bool) -> Buchi:
     g = drop_implied_marks(clear_rejecting_marks(clear_transient_marks(trim(g))))
     g = simulation_reduce(g, reverse=False, work=work)
     given_up: set[str] = set()  # simulations too costly on one candidate are so on the next
+    memo: SimulationMemo = {}  # candidates (and rounds) often simulate the same automaton
     g = degeneralize_best(
-        g, max_states, lambda h: simulation_reduce(h, work=work, given_up=given_up), work=work
+        g, max_states, lambda h: simulation_reduce(h, work=work, given_up=given_up, memo=memo), work=work
     )
     return to_buchi(g)
