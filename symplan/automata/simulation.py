@@ -88,11 +88,11 @@ def simulation_classes(
         key = (num_states, tuple(edges), num_marks, tuple(state_sig))
         known = memo.get(key)
         if known is not None:
-            cls, above, steps = known
+            known_cls, known_above, known_steps = known
             budget = _Steps(work, len(edges) + num_states)
-            if steps <= budget.limit:
-                budget.spend(steps)
-                return list(cls), [set(a) for a in above]
+            if known_steps <= budget.limit:
+                budget.spend(known_steps)
+                return list(known_cls), [set(a) for a in known_above]
     mark_vars = _vars(bdd, "m", num_marks)
     # A signature relates an edge's marks to its label: for GF p1 & … & GF pn the marks must
     # sit beside the labels, for p0 U (p1 U … U p19) above them, else a signature takes
