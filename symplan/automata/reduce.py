@@ -508,7 +508,9 @@ def reverse_reduce(
 ) -> Graph:
     """Quotient by reverse-simulation equivalence (same initial status, same acceptance).
 
-    ``given_up`` and ``memo`` as for ``direct_reduce``, with "reverse".
+    ``given_up`` and ``memo`` as for ``direct_reduce``, with "reverse". The simulation runs on
+    letter sets where it can (``simulation_classes``'s ``by_letters``): reversed, a state's
+    signature joins all its predecessors, the BDD form that grows the fastest.
     """
     if given_up is not None and "reverse" in given_up:
         return g
@@ -523,7 +525,7 @@ def reverse_reduce(
     edges += [(i, init_flag, (1 << g.num_marks) - 1, n) for i in g.initial]
     sig = _acceptance_sig(g, aux("acc")) + [bdd.false]
     try:
-        cls, _ = simulation_classes(bdd, n + 1, edges, g.num_marks, sig, work, memo)
+        cls, _ = simulation_classes(bdd, n + 1, edges, g.num_marks, sig, work, memo, by_letters=True)
     except TooCostly:
         if given_up is not None:
             given_up.add("reverse")

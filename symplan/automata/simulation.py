@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Any, Sequence
 
 from .bddvars import aux
+from .letters import LetterSets
 from .limits import Work
 
 __all__ = ["simulation_classes", "SimulationMemo", "TooCostly", "SIGNATURE_NODES", "SIMULATION_STEPS"]
@@ -63,6 +64,7 @@ def simulation_classes(
     state_sig: Sequence[Bdd],
     work: Work | None = None,
     memo: SimulationMemo | None = None,
+    by_letters: bool = False,
 ) -> tuple[list[int], list[set[int]]]:
     """Return ``(cls, above)``: the class of each state and, per class, the classes that simulate it.
 
@@ -75,6 +77,12 @@ def simulation_classes(
     as it grows. Raises ``TooCostly`` when a round's signatures pass ``SIGNATURE_NODES`` or
     the simulation's steps pass ``SIMULATION_STEPS`` (callers then skip the reduction), and
     ResourceLimit when ``work`` runs out.
+
+    With ``by_letters``, edges with no marks over at most ``letters.MAX_LETTER_VARS`` variables
+    are refined with labels as letter sets (``_refine_letters``): the same result, and no
+    signature BDD to outgrow its budget (what reverse simulations, with their many
+    predecessors per state, need); elsewhere the BDD refinement, which is faster when the
+    signatures stay small.
 
     With a ``memo`` (one per BDD manager and translation), a simulation asked again of the same
     automaton (the translator's candidate degeneralizations and the rounds of a reduction
@@ -102,7 +110,13 @@ def simulation_classes(
     # 0.3 s without, 0.5 s with).
     if num_marks <= _SIFT_ABOVE_MARKS:
         steps = _Steps(work, len(edges) + num_states)
-        cls, above = _refine(bdd, num_states, edges, num_marks, state_sig, steps, mark_vars)
+        letters = None
+        if by_letters and all(m == 0 for _, _, m, _ in edges):
+            letters = LetterSets.of(bdd, (label for _, label, _, _ in edges))
+        if letters is not None:
+            cls, above = _refine_letters(bdd, num_states, edges, state_sig, steps, letters)
+        else:
+            cls, above = _refine(bdd, num_states, edges, num_marks, state_sig, steps, mark_vars)
         if key is not None and memo is not None:
             memo[key] = (tuple(cls), tuple(frozenset(a) for a in above), steps.used)
         return cls, above
@@ -222,6 +236,127 @@ def _partition(bdd: Any, sig: Sequence[Bdd], old_cls: list[int] | None = None, o
         row = set()
         for j in candidates:
             if i == j or (sig[p] & ~sig[reps[j]]) == bdd.false:
+                row.add(j)
+        above.append(row)
+    return cls, above
+
+
+# A signature over letter sets: None when it is false (no edges, or a state_sig that is
+# false), else (the state's state_sig, its terms (class, letters)).
+_LetterSig = tuple[Bdd, frozenset[tuple[int, int]]] | None
+
+
+def _refine_letters(bdd: Any, num_states: int, edges: Sequence[tuple[int, Bdd, int, int]],
+                    state_sig: Sequence[Bdd], work: _Steps, letters: LetterSets) -> tuple[list[int], list[set[int]]]:
+    """The refinement of ``_refine`` for edges with no marks, labels as letter sets (``letters``).
+
+    A signature is a union of terms label ∧ (the classes above the target's class): on each
+    letter, a function of the class variables that is positive, so its prime terms are its
+    smallest ones, those of the classes no other class read on that letter is above. Keeping,
+    per class, the letters where no class above it is read gives a form two states share
+    exactly when their signature BDDs are equal; and one signature implies another when the
+    letters of each of its classes c are read by the other's classes above c. So the classes
+    (numbered as ``_refine`` numbers them) and the relation are those of ``_refine``, with
+    no BDD whose size grows with the class variables (the reverse simulation of
+    G(p0 -> F q0) & … & G(p4 -> F q4) is given up at the node budget with BDDs, done in a
+    tenth of the time with letters). Steps are charged as ``_refine`` charges them, and one
+    for each class compared beside another.
+    """
+    work.spend(len(edges))
+    is_false = [s == bdd.false for s in state_sig]
+    out: list[list[tuple[int, int]]] = [[] for _ in range(num_states)]
+    for src, label, _, dst in edges:
+        if not is_false[src]:
+            b = letters.bits(label)
+            if b:
+                out[src].append((b, dst))
+    cls, above = _partition(bdd, list(state_sig))
+    sig_implies: dict[tuple[Bdd, Bdd], bool] = {}
+
+    def state_implies(a: Bdd, b: Bdd) -> bool:
+        r = sig_implies.get((a, b))
+        if r is None:
+            r = sig_implies[(a, b)] = a == b or (a & ~b) == bdd.false
+        return r
+
+    while True:
+        sigs: list[_LetterSig] = []
+        rows: list[dict[int, int]] = []  # per state: class -> letters, the terms of sigs
+        for p in range(num_states):
+            if is_false[p] or not out[p]:
+                sigs.append(None)
+                rows.append({})
+                continue
+            read: dict[int, int] = {}  # class -> letters of the edges into it
+            for b, d in out[p]:
+                c = cls[d]
+                read[c] = read.get(c, 0) | b
+            kept: dict[int, int] = {}
+            steps = 0
+            for c, b in read.items():
+                ups = above[c].intersection(read)  # c among them
+                if len(ups) > 1:
+                    for c2 in ups:
+                        if c2 != c:
+                            b &= ~read[c2]
+                    steps += len(ups) - 1
+                if b:
+                    kept[c] = b
+            if steps:
+                work.spend(steps)
+            sigs.append((state_sig[p], frozenset(kept.items())))
+            rows.append(kept)
+        new_cls, new_above = _partition_letters(sigs, rows, above, cls, state_implies, work)
+        work.spend(len(edges))
+        if new_cls == cls and new_above == above:
+            return cls, above
+        cls, above = new_cls, new_above
+
+
+def _partition_letters(sigs: Sequence[_LetterSig], rows: Sequence[dict[int, int]], old_above: list[set[int]],
+                       old_cls: list[int], state_implies: Any, work: _Steps) -> tuple[list[int], list[set[int]]]:
+    """``_partition`` on letter-set signatures (``_refine_letters``; ``rows`` holds their terms)."""
+    ids: dict[_LetterSig, int] = {}
+    cls: list[int] = []
+    reps: list[int] = []
+    for p, s in enumerate(sigs):
+        c = ids.get(s)
+        if c is None:
+            c = ids[s] = len(reps)
+            reps.append(p)
+        cls.append(c)
+    by_old: dict[int, list[int]] = {}
+    for j, q in enumerate(reps):
+        by_old.setdefault(old_cls[q], []).append(j)
+    covers: dict[tuple[int, int], int] = {}  # (state, class) -> letters it reads into classes above
+
+    def implies(p: int, q: int) -> bool:
+        """Whether the signature of state p implies that of state q (neither false)."""
+        rq = rows[q]
+        for c, b in rows[p].items():
+            r = covers.get((q, c))
+            if r is None:
+                r = 0
+                ups = old_above[c].intersection(rq)
+                for c2 in ups:
+                    r |= rq[c2]
+                if len(ups) > 1:
+                    work.spend(len(ups) - 1)
+                covers[(q, c)] = r
+            if b & ~r:
+                return False
+        return True
+
+    above: list[set[int]] = []
+    for i, p in enumerate(reps):
+        candidates = [j for c in old_above[old_cls[p]] for j in by_old.get(c, ())]
+        work.spend(len(candidates))
+        sp = sigs[p]
+        row = set()
+        for j in candidates:
+            q = reps[j]
+            sq = sigs[q]
+            if i == j or sp is None or (sq is not None and state_implies(sp[0], sq[0]) and implies(p, q)):
                 row.add(j)
         above.append(row)
     return cls, above

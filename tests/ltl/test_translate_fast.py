@@ -8,6 +8,7 @@ from itertools import permutations
 import pytest
 
 from symplan.automata.bddvars import aux
+from symplan.automata.letters import LetterSets
 from symplan.automata.limits import Work
 from symplan.automata.reduce import Graph, _acceptance_sig, new_manager, simulation_reduce, trim
 from symplan.automata.simulation import SimulationMemo, TooCostly, simulation_classes
@@ -75,3 +76,30 @@ def test_a_remembered_simulation_returns_and_charges_what_it_did():
     work.used = work.limit - 2 * spent[0] + 2
     with pytest.raises(TooCostly):
         simulation_classes(g.bdd, g.num_states, g.edges, g.num_marks, sig, work, memo)
+
+
+def simulation_inputs(g: Graph, reverse: bool) -> tuple[int, list, list]:
+    """Return (states, edges, state signatures) as ``direct_reduce`` or ``reverse_reduce`` simulates ``g``."""
+    sig = _acceptance_sig(g, aux("acc"))
+    if not reverse:
+        return g.num_states, list(g.edges), sig
+    g.bdd.declare(aux("init"))
+    flag = g.bdd.var(aux("init"))
+    edges = [(d, lb & ~flag, m, s) for s, lb, m, d in g.edges]
+    edges += [(i, flag, 0, g.num_states) for i in g.initial]
+    return g.num_states + 1, edges, sig + [g.bdd.false]
+
+
+@pytest.mark.parametrize("f", formulas(), ids=str)
+def test_letter_sets_simulate_as_the_bdds_do(f):
+    # The same preorder, and the classes numbered the same way, by both refinements.
+    g = reduced_generalized(f)
+    if g.num_states == 0:
+        return
+    h = trim(degeneralize(g, 5000))
+    for reverse in (False, True):
+        n, edges, sig = simulation_inputs(h, reverse)
+        by_bdds = simulation_classes(h.bdd, n, edges, 0, sig)
+        assert LetterSets.of(h.bdd, (lb for _, lb, _, _ in edges)) is not None  # the letters' way is taken
+        by_letters = simulation_classes(h.bdd, n, edges, 0, sig, by_letters=True)
+        assert by_letters == by_bdds, reverse
