@@ -163,51 +163,54 @@ class _PlainSizes:
         for s, _, m, d in g.edges:
             kind = 0 if not good[comp[d]] else 1 if comp[d] != comp[s] else 2
             self.out[s].append((m, d, kind))
+        self.mark_sets = {m for _, _, m, _ in g.edges}
 
     def size(self, order: Sequence[int], enter: bool) -> int:
         """Return the number of states ``degeneralize`` would build for this order and policy.
 
         Spends one step of ``work`` per edge of ``g`` and per edge visited.
         """
-        n, max_states = self.n, self.max_states
-        table: dict[int, int] = {}  # only the mark sets on edges: there may be 2^n others
+        n, max_states, out = self.n, self.max_states, self.out
+        # Renamed mark sets, only those on edges (there may be 2^n others).
+        table = {m: sum(1 << i for i, k in enumerate(order) if m >> k & 1) for m in self.mark_sets}
         self.work.spend(len(self.g.edges))
         entry = n if enter else 0
         levels = n + 1
-        index: set[int] = set()  # s * levels + level
+        seen = bytearray(self.g.num_states * levels)  # s * levels + level
         first_level: dict[int, int] = {}
         queue: list[tuple[int, int]] = []
-        step: dict[tuple[int, int], int] = {}  # (level, renamed marks) -> next level
-
-        def visit(s: int, level: int) -> None:
-            key = s * levels + level
-            if key not in index:
-                if len(index) >= max_states:
-                    raise too_many_states(max_states)
-                index.add(key)
+        step: dict[int, int] = {}  # level << n | renamed marks -> next level
+        for s, good in self.good_initial:
+            level = entry if good else 0
+            if not seen[s * levels + level]:
+                seen[s * levels + level] = 1
                 queue.append((s, level))
                 first_level.setdefault(s, level)
-
-        for s, good in self.good_initial:
-            visit(s, entry if good else 0)
+        if len(queue) > max_states:
+            raise too_many_states(max_states)
         k = 0
         while k < len(queue):
             s, level = queue[k]
-            out = self.out[s]
-            self.work.spend(len(out))
-            for m, d, kind in out:
+            edges = out[s]
+            self.work.spend(len(edges))
+            for m, d, kind in edges:
                 if kind == 0:
                     j = 0
                 elif kind == 1:
                     j = first_level.get(d, entry)
                 else:
-                    r = table.get(m)
-                    if r is None:
-                        r = table[m] = sum(1 << i for i, mk in enumerate(order) if m >> mk & 1)
-                    j = step.get((level, r), -1)
+                    r = level << n | table[m]
+                    j = step.get(r, -1)
                     if j < 0:
-                        j = step[(level, r)] = _next_level(level, r, n)
-                visit(d, j)
+                        j = step[r] = _next_level(level, table[m], n)
+                key = d * levels + j
+                if not seen[key]:
+                    if len(queue) >= max_states:
+                        raise too_many_states(max_states)
+                    seen[key] = 1
+                    queue.append((d, j))
+                    if d not in first_level:
+                        first_level[d] = j
             k += 1
         return len(queue)
 
