@@ -9,11 +9,13 @@ what was expected ("missing right operand for 'U'", "unbalanced parenthesis", ..
 from __future__ import annotations
 
 import functools
+import hashlib
 import re
 from pathlib import Path
 
-from typing import cast
+from typing import Any, cast
 
+import lark
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
@@ -125,10 +127,51 @@ class _Build(Transformer):
         return Equiv(a, b)
 
 
+_OPTIONS: dict[str, Any] = {"start": "formula", "parser": "lalr", "lexer": "basic"}
+
+
+def _grammar() -> str:
+    return (Path(__file__).with_name("grammar.lark")).read_text(encoding="utf-8")
+
+
 @functools.lru_cache(maxsize=1)
 def _parser() -> Lark:
-    grammar = (Path(__file__).with_name("grammar.lark")).read_text(encoding="utf-8")
-    return Lark(grammar, start="formula", parser="lalr", lexer="basic", transformer=_Build())
+    """Return the parser of ``grammar.lark``: from the tables in ``parse_tables.py`` when they
+    were made from this grammar by this version of lark (building the tables is most of the
+    time a short command spends parsing), else built from the grammar."""
+    grammar = _grammar()
+    from . import parse_tables
+
+    if (lark.__version__ == parse_tables.LARK_VERSION
+            and hashlib.sha256(grammar.encode()).hexdigest() == parse_tables.GRAMMAR_SHA256):
+        # Lark's own loader (what its cache and standalone parsers use), fed literals.
+        return Lark._load_from_dict(parse_tables.DATA, parse_tables.MEMO, transformer=_Build())
+    return Lark(grammar, transformer=_Build(), **_OPTIONS)
+
+
+def tables_source() -> str:
+    """Return the text of ``parse_tables.py`` for ``grammar.lark`` and the installed lark."""
+    import pprint
+
+    from lark.grammar import Rule
+    from lark.lexer import TerminalDef
+
+    grammar = _grammar()
+    data, memo = Lark(grammar, **_OPTIONS).memo_serialize([TerminalDef, Rule])
+    return "\n".join([
+        '"""The LALR tables of grammar.lark as lark builds them (generated: do not edit).',
+        "",
+        "``python -m symplan.ltl.parse`` rewrites this file; ``parse.py`` uses it only while the grammar",
+        "and lark's version are the ones below, and builds the parser from the grammar otherwise.",
+        '"""',
+        "from typing import Any",
+        "",
+        f"LARK_VERSION = {lark.__version__!r}",
+        f"GRAMMAR_SHA256 = {hashlib.sha256(grammar.encode()).hexdigest()!r}",
+        f"DATA: dict[str, Any] = {pprint.pformat(data, width=110, compact=True)}",
+        f"MEMO: dict[int, Any] = {pprint.pformat(memo, width=110, compact=True)}",
+        "",
+    ])
 
 
 def parse(text: str) -> Formula:
@@ -264,3 +307,7 @@ def as_formulas(formula: Formula | str | None, pi: Formula | str | None) -> tupl
         pi = parse_propositional(pi, what="pi")
     assert pi is not None  # text_or_formula refused it
     return formula, pi
+
+
+if __name__ == "__main__":  # python -m symplan.ltl.parse: rewrite parse_tables.py
+    Path(__file__).with_name("parse_tables.py").write_text(tables_source(), encoding="utf-8")
