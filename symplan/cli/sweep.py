@@ -13,10 +13,13 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from ..errors import ClusterError
 from ..parallel.lifetime import Terminated
-from ..parallel.pool import Pool, check_options, open_pool
+
+if TYPE_CHECKING:
+    from ..parallel.pool import Pool
 
 __all__ = ["STOP_HELP", "add_options", "check", "pool_of", "stop_code"]
 
@@ -40,11 +43,17 @@ def add_options(p: argparse.ArgumentParser, what: str) -> None:
 
 def check(args: argparse.Namespace) -> None:
     """Reject bad ``--workers`` / ``--dask`` values before any work starts (exit 2)."""
+    # The pools (multiprocessing, threads) are imported by the commands that run one, not by
+    # every command's start-up.
+    from ..parallel.pool import check_options
+
     check_options(args.workers, args.dask)
 
 
 def pool_of(args: argparse.Namespace, *, threads: bool = False, stop: Callable[[], None] = lambda: None) -> Pool:
     """Return the pool ``--workers`` / ``--dask`` ask for (``symplan.parallel.pool.open_pool``)."""
+    from ..parallel.pool import open_pool
+
     return open_pool(args.workers, args.dask, threads=threads, stop=stop)
 
 
