@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import os
 import stat
-import tomllib
 from decimal import Decimal
 from typing import Any
 
@@ -33,6 +32,8 @@ def read_text(path: str | os.PathLike) -> str:
 
 def parse_toml(text: str, where: str) -> dict[str, Any]:
     """Parse TOML with decimals read as ``Decimal``; raise ``FormatError`` with tomllib's line and column."""
+    import tomllib  # only where TOML is read: not on the start-up of commands that read none
+
     try:
         return tomllib.loads(text, parse_float=Decimal)
     except tomllib.TOMLDecodeError as err:
