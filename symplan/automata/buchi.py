@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from ..errors import ModelError
-from ..ltl.syntax import FALSE, Formula, evaluate, is_propositional, props
+from ..ltl.syntax import BOOLEAN, FALSE, Formula, Prop, evaluate
 
 __all__ = ["Buchi", "Edge", "unique_names"]
 
@@ -64,16 +64,28 @@ class Buchi:
             if not 0 <= s < n:
                 raise ModelError(f"automaton: state index {s} out of range 0..{n - 1}")
         mentioned: set[str] = set()
-        checked: set[int] = set()  # ids of guards seen: automata share guard objects (edges keep them alive)
+        # ids of the guards' nodes seen: guards share nodes, and automata share guard objects
+        # (the edges keep them all alive), so each node is checked once.
+        checked: set[int] = set()
         for src, guard, dst in self.edges:
             if not (0 <= src < n and 0 <= dst < n):
                 raise ModelError(f"automaton: edge {src}->{dst} names a state out of range 0..{n - 1}")
             if id(guard) in checked:
                 continue
-            if not isinstance(guard, Formula) or not is_propositional(guard):
+            if not isinstance(guard, Formula):
                 raise ModelError(f"automaton: the guard of edge {src}->{dst} is not propositional")
-            checked.add(id(guard))
-            mentioned |= props(guard)
+            stack = [guard]
+            while stack:
+                g = stack.pop()
+                if id(g) in checked:
+                    continue
+                if not isinstance(g, BOOLEAN):
+                    raise ModelError(f"automaton: the guard of edge {src}->{dst} is not propositional")
+                checked.add(id(g))
+                if isinstance(g, Prop):
+                    mentioned.add(g.name)
+                else:
+                    stack.extend(g.children())
         object.__setattr__(self, "ap", frozenset(self.ap) | mentioned)
 
     @property

@@ -581,19 +581,29 @@ def simulation_reduce(
     g = trim(merge_parallel(g))
     for _ in range(rounds):
         before = (g.num_states, len(g.edges))
-        g = trim(direct_reduce(set_transient_acceptance(g, False), work, given_up, memo))
+        h = set_transient_acceptance(g, False)
+        g = _retrim(direct_reduce(h, work, given_up, memo), h)
         if reverse:
-            g = trim(reverse_reduce(g, work, given_up, memo))
+            g = _retrim(reverse_reduce(g, work, given_up, memo), g)
         if g.accepting is not None:
             lifted = set_transient_acceptance(g, True)
             if lifted is not g:  # there are transient states
-                g = trim(direct_reduce(lifted, work, given_up, memo))
+                g = _retrim(direct_reduce(lifted, work, given_up, memo), lifted)
                 if reverse:
-                    g = trim(reverse_reduce(g, work, given_up, memo))
+                    g = _retrim(reverse_reduce(g, work, given_up, memo), g)
                 g = set_transient_acceptance(g, False)
         if (g.num_states, len(g.edges)) == before:
             break
     return g
+
+
+def _retrim(h: Graph, before: Graph) -> Graph:
+    """Return ``trim(h)`` for ``h`` a reduction of the trimmed ``before``, skipping the trim
+    when the reduction merged no state, removed no edge and kept the initial states: then
+    ``h`` has the edges (between the same states) of ``before``, and is trimmed as it is."""
+    if (h.num_states, len(h.edges), h.initial) == (before.num_states, len(before.edges), before.initial):
+        return h
+    return trim(h)
 
 
 def reduce(b: Buchi) -> Buchi:

@@ -20,7 +20,7 @@ __all__ = [
     "Formula", "Const", "Prop", "Not", "And", "Or", "Xor", "Implies", "Equiv",
     "Next", "Finally", "Globally", "Until", "Release", "WeakUntil", "StrongRelease",
     "TRUE", "FALSE", "conj", "disj", "neg", "props", "is_propositional", "evaluate",
-    "subformulas", "UNARY", "BINARY", "to_spot",
+    "subformulas", "UNARY", "BINARY", "BOOLEAN", "to_spot",
 ]
 
 
@@ -295,12 +295,13 @@ def props(f: Formula) -> frozenset[str]:
     return frozenset(g.name for g in subformulas(f) if isinstance(g, Prop))
 
 
-_BOOLEAN = (Const, Prop, Not, And, Or, Xor, Implies, Equiv)
+#: The node types of propositional formulas.
+BOOLEAN = (Const, Prop, Not, And, Or, Xor, Implies, Equiv)
 
 
 def is_propositional(f: Formula) -> bool:
     """Tell whether ``f`` has no temporal operator."""
-    return all(isinstance(g, _BOOLEAN) for g in subformulas(f))
+    return all(isinstance(g, BOOLEAN) for g in subformulas(f))
 
 
 def evaluate(f: Formula, true_props: frozenset[str] | set[str]) -> bool:
