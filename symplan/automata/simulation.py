@@ -50,7 +50,8 @@ class TooCostly(Exception):
 def _vars(bdd: Any, prefix: str, count: int) -> list[Bdd]:
     # Auxiliary names (bddvars.aux) can never be a proposition's variable.
     names = [aux(f"{prefix}{i}") for i in range(count)]
-    missing = [v for v in names if v not in bdd.vars]
+    known = bdd.vars  # a new set per reading
+    missing = [v for v in names if v not in known]
     if missing:
         bdd.declare(*missing)
     return [bdd.var(v) for v in names]
