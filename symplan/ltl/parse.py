@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import json
 import re
 from pathlib import Path
 
@@ -144,32 +145,60 @@ def _parser() -> Lark:
 
     if (lark.__version__ == parse_tables.LARK_VERSION
             and hashlib.sha256(grammar.encode()).hexdigest() == parse_tables.GRAMMAR_SHA256):
-        # Lark's own loader (what its cache and standalone parsers use), fed literals.
-        return Lark._load_from_dict(parse_tables.DATA, parse_tables.MEMO, transformer=_Build())
+        # Lark's own loader (what its cache and standalone parsers use).
+        data, memo = json.loads(parse_tables.TABLES, object_hook=_decode)
+        return Lark._load_from_dict(data, memo, transformer=_Build())
     return Lark(grammar, transformer=_Build(), **_OPTIONS)
+
+
+# The tables are JSON (one string literal: quick to compile where no bytecode cache is kept,
+# quick to read); lark's tuples and dictionaries with integer keys are spelled as objects
+# with one of these keys.
+_TUPLE, _ITEMS = "#tuple", "#items"
+
+
+def _encode(x: Any) -> Any:
+    if isinstance(x, dict):
+        if all(isinstance(k, str) and not k.startswith("#") for k in x):
+            return {k: _encode(v) for k, v in x.items()}
+        return {_ITEMS: [[k, _encode(v)] for k, v in x.items()]}
+    if isinstance(x, tuple):
+        return {_TUPLE: [_encode(v) for v in x]}
+    if isinstance(x, list):
+        return [_encode(v) for v in x]
+    return x
+
+
+def _decode(d: dict[str, Any]) -> Any:
+    if len(d) == 1:
+        if _TUPLE in d:
+            return tuple(d[_TUPLE])
+        if _ITEMS in d:
+            return {k: v for k, v in d[_ITEMS]}
+    return d
 
 
 def tables_source() -> str:
     """Return the text of ``parse_tables.py`` for ``grammar.lark`` and the installed lark."""
-    import pprint
-
     from lark.grammar import Rule
     from lark.lexer import TerminalDef
 
     grammar = _grammar()
-    data, memo = Lark(grammar, **_OPTIONS).memo_serialize([TerminalDef, Rule])
+    tables = json.dumps(_encode(Lark(grammar, **_OPTIONS).memo_serialize([TerminalDef, Rule])),
+                        separators=(",", ":"), ensure_ascii=True)
+    pieces = [tables[i:i + 100] for i in range(0, len(tables), 100)]
     return "\n".join([
         '"""The LALR tables of grammar.lark as lark builds them (generated: do not edit).',
         "",
         "``python -m symplan.ltl.parse`` rewrites this file; ``parse.py`` uses it only while the grammar",
         "and lark's version are the ones below, and builds the parser from the grammar otherwise.",
         '"""',
-        "from typing import Any",
         "",
         f"LARK_VERSION = {lark.__version__!r}",
         f"GRAMMAR_SHA256 = {hashlib.sha256(grammar.encode()).hexdigest()!r}",
-        f"DATA: dict[str, Any] = {pprint.pformat(data, width=110, compact=True)}",
-        f"MEMO: dict[int, Any] = {pprint.pformat(memo, width=110, compact=True)}",
+        "TABLES = (",
+        *(f"    {p!r}" for p in pieces),
+        ")",
         "",
     ])
 
