@@ -62,17 +62,27 @@ ROWS: list[tuple[str, str, int]] = [
 ]
 
 NOTES = """\
-What changed: many propositional recurrences share one acceptance mark kept by a level counter
-(`generalized.py`), so `GF p1 & … & GF pn` no longer has 2^n transitions per state; a
-simulation reduction whose signatures outgrow their node budget, or whose refinement takes too
-many rounds (a chain of n states needs n), is given up and the automaton kept as built
-(`simulation.py`), instead of growing past 2.5 GB (the five response properties) or spending
-the work limit (the deep nestings); marks inside rejecting components are cleared before the
-generalized automaton is simulated (an until chain's n marks become one); pruning compares a
-successor set only with smaller ones; the guards' covers read cofactors off the BDD nodes, and
-simplification merges only operands with the same operator, so a conjunction of n
-propositions is near-linear; literal states no longer count against `--max-states` (6,400
-propositions: "state limit" before, for a 2-state automaton).
+The machine's load average was 7-9 during this run (other jobs on 2 cores), which inflates
+CPU seconds too (shared cores and caches); the ratios between the columns are the comparison.
+
+What changed (this round: time only, every automaton the same size as before):
+- the five response properties spent half their time in a reverse simulation whose signature
+  BDDs outgrew their node budget and was then given up; a reverse simulation now runs on
+  letter sets (`symplan/automata/letters.py`: a label over at most 12 variables is an integer,
+  one bit per letter), where a signature is a set of (class, letters) terms and cannot blow
+  up, and completes in a tenth of that time with the classes the BDDs would have given;
+- a memo per translation returns a simulation already computed on the same automaton (the
+  candidate degeneralizations and the rounds of a reduction meet the same ones often), charging
+  the steps it took then, so every limit decides as before;
+- the degeneralization ranks its candidate mark orders by the number of states the plain
+  construction builds (on the trimmed generalized automaton all of them are useful), with no
+  search for accepting cycles per order;
+- no trim after a reduction that changed nothing, and the guards' check walks shared nodes once.
+
+The round before (commit 118d4bd → 9418b22) made these formulas translate at all: one
+acceptance mark kept by a level counter for many propositional recurrences, simulations given
+up past a node budget or a round count, marks cleared inside rejecting components, near-linear
+conjunctions.
 """
 
 _CHILD = r"""

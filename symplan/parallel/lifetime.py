@@ -17,7 +17,6 @@ can kill the children every other thread is waiting on.
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import os
 import signal
 import sys
@@ -79,6 +78,8 @@ def die_with_parent(parent_pid: int) -> None:
     Only Linux has PR_SET_PDEATHSIG; elsewhere the parent's ``signals_terminate`` is the one guard.
     """
     if sys.platform.startswith("linux"):
+        import ctypes  # here: only pools' children need it, not every command's start-up
+
         try:
             libc = ctypes.CDLL(None, use_errno=True)
             libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
