@@ -138,7 +138,20 @@ def measure(formula: str, max_states: int, path: str | None) -> str:
     return f"{out['states']} / {out['transitions']}, {out['seconds']:.2f}"
 
 
-def table(before: str | None) -> str:
+def least(formula: str, max_states: int, path: str | None, runs: int) -> str:
+    """Return ``measure``'s cell with the least CPU seconds of ``runs`` runs (the same result each time)."""
+    cells = [measure(formula, max_states, path) for _ in range(runs)]
+
+    def seconds(cell: str) -> float:
+        try:
+            return float(cell.rsplit(", ", 1)[1])
+        except (IndexError, ValueError):
+            return float("inf")
+
+    return min(cells, key=seconds)
+
+
+def table(before: str | None, runs: int = 1) -> str:
     head = "| formula | max states | states / transitions, CPU seconds |"
     rule = "|---|---|---|"
     if before is not None:
@@ -146,9 +159,10 @@ def table(before: str | None) -> str:
         rule += "---|"
     lines = [head, rule]
     for name, formula, max_states in ROWS:
-        row = f"| {name} | {max_states} | {measure(formula, max_states, None)} |"
+        after_cell = least(formula, max_states, None, runs)
+        row = f"| {name} | {max_states} | {after_cell} |"
         if before is not None:
-            row += f" {measure(formula, max_states, before)} |"
+            row += f" {least(formula, max_states, before, runs)} |"
         lines.append(row)
         print(row, file=sys.stderr, flush=True)
     return "\n".join(lines)
@@ -159,15 +173,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--write", action="store_true", help="rewrite benchmarks/translator_scale.md")
     ap.add_argument("--before", metavar="DIR", help="a checkout whose symplan to measure beside this one")
     ap.add_argument("--label", default="", help="what --before is (a commit), for the page")
+    ap.add_argument("--runs", type=int, default=1, help="runs per cell, the least CPU time shown (default 1)")
     args = ap.parse_args(argv)
-    body = table(args.before)
+    body = table(args.before, args.runs)
     text = (
         "# Translator at scale: the formulas that hung it or ended at a limit\n\n"
         "Regenerate with `.venv/bin/python benchmarks/translator_scale.py --write"
-        + (" --before DIR --label ..." if args.before else "") + "` "
+        + (" --before DIR --label ..." if args.before else "") + (f" --runs {args.runs}" if args.runs > 1 else "")
+        + "` "
         f"(Python {platform.python_version()}, {platform.machine()}, the 2-core development machine "
-        "shared with other jobs: CPU seconds of the child process, parsing excluded, one run each; "
-        f"each translation in its own process, killed after {TIMEOUT:.0f} s of wall clock, "
+        "shared with other jobs: CPU seconds of the child process, parsing excluded, "
+        + ("one run each; " if args.runs == 1 else f"the least of {args.runs} runs each; ")
+        + f"each translation in its own process, killed after {TIMEOUT:.0f} s of wall clock, "
         f"{MEMORY // 2**30} GB of address space)."
         + (f" \"Before\" is {args.label}, measured in the same run." if args.label else "")
         + "\n\n" + body + "\n\n" + NOTES

@@ -10,9 +10,12 @@ import pytest
 from symplan.automata.bddvars import aux
 from symplan.automata.letters import LetterSets
 from symplan.automata.limits import Work
-from symplan.automata.reduce import Graph, _acceptance_sig, new_manager, simulation_reduce, trim
+from symplan.automata.reduce import (
+    Graph, _acceptance_sig, new_manager, reverse_reduce, simulation_reduce, to_buchi, trim,
+)
 from symplan.automata.simulation import SimulationMemo, TooCostly, simulation_classes
 from symplan.ltl.normal import nnf, simplify
+from symplan.ltl.lasso import LassoWord
 from symplan.ltl.parse import parse
 from symplan.ltl.syntax import Formula, props
 from symplan.ltl.translate import split_globally
@@ -21,7 +24,7 @@ from symplan.ltl.translate.degeneralize import _PlainSizes, degeneralize, drop_i
 from symplan.ltl.translate.generalized import build_generalized
 from symplan.workloads.cases import load_missions
 
-from ltl_random import random_formula
+from ltl_random import random_formula, random_lasso
 
 MISSIONS = {m.case: m.formula for m in load_missions().cases}
 
@@ -103,3 +106,26 @@ def test_letter_sets_simulate_as_the_bdds_do(f):
         assert LetterSets.of(h.bdd, (lb for _, lb, _, _ in edges)) is not None  # the letters' way is taken
         by_letters = simulation_classes(h.bdd, n, edges, 0, sig, by_letters=True)
         assert by_letters == by_bdds, reverse
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_reductions_on_letter_sets_keep_the_language(seed):
+    # The reverse simulation's quotient (letter sets) and a whole reduction sharing a memo,
+    # each checked against the formula's semantics on random lassos.
+    rng = random.Random(300 + seed)
+    for _ in range(20):
+        names = ("a", "b", "c")[: rng.randint(2, 3)]
+        f = random_formula(rng, names, rng.randint(2, 4))
+        g = reduced_generalized(f)
+        if g.num_states == 0:
+            continue
+        h = trim(degeneralize(g, 5000))
+        memo: SimulationMemo = {}
+        reduced = [to_buchi(trim(reverse_reduce(h))), to_buchi(simulation_reduce(h, memo=memo)),
+                   to_buchi(simulation_reduce(h, memo=memo))]
+        assert reduced[1] == reduced[2]  # the memo's answers are those computed
+        for _ in range(25):
+            prefix, cycle = random_lasso(rng, names)
+            want = LassoWord(prefix, cycle).holds(f)
+            for b in reduced:
+                assert b.accepts_lasso(prefix, cycle) == want, (seed, str(f), prefix, cycle)
