@@ -63,14 +63,17 @@ ROWS: list[tuple[str, str, int]] = [
 
 NOTES = """\
 The machine's load average was 7-9 during this run (other jobs on 2 cores), which inflates
-CPU seconds too (shared cores and caches); the ratios between the columns are the comparison.
+CPU seconds too (shared cores and caches) and makes a row vary by ±30 % from run to run; the
+ratios between the columns are the comparison. The five response properties: 0.47 s against
+0.82 s (0.57×), and 0.53 s against 1.15 s with --max-states 100.
 
 What changed (this round: time only, every automaton the same size as before):
 - the five response properties spent half their time in a reverse simulation whose signature
   BDDs outgrew their node budget and was then given up; a reverse simulation now runs on
   letter sets (`symplan/automata/letters.py`: a label over at most 12 variables is an integer,
   one bit per letter), where a signature is a set of (class, letters) terms and cannot blow
-  up, and completes in a tenth of that time with the classes the BDDs would have given;
+  up: it completes in a quarter of the time the BDDs took to give up (here it merges no
+  state), and wherever the BDD refinement finishes the two give the same classes (tested);
 - a memo per translation returns a simulation already computed on the same automaton (the
   candidate degeneralizations and the rounds of a reduction meet the same ones often), charging
   the steps it took then, so every limit decides as before;
