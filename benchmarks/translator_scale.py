@@ -64,8 +64,7 @@ ROWS: list[tuple[str, str, int]] = [
 NOTES = """\
 The machine's load average was 7-9 during this run (other jobs on 2 cores), which inflates
 CPU seconds too (shared cores and caches) and makes a row vary by ±30 % from run to run; the
-ratios between the columns are the comparison. The five response properties: 0.47 s against
-0.82 s (0.57×), and 0.53 s against 1.15 s with --max-states 100.
+ratios between the columns are the comparison.
 
 What changed (this round: time only, every automaton the same size as before):
 - the five response properties spent half their time in a reverse simulation whose signature
