@@ -6,6 +6,11 @@ label ∧ marks ∧ (the classes that simulate the target's class). Then "q simu
 exactly when sig(p) ⇒ sig(q), and the states with equal signatures form the next partition.
 Iterating from the total relation reaches the direct simulation preorder. Run on reversed
 edges (with the initial states as edges from a virtual source) it gives the reverse one.
+
+The same refinement runs in two forms: on BDDs (``_refine``, any alphabet, marks) and, for
+unmarked edges over a small alphabet, on letter sets (``_refine_letters``: labels as integers,
+``letters.py``), where a signature cannot outgrow its budget the way a BDD over many class
+variables can. Both give the same classes, numbered alike.
 """
 
 from __future__ import annotations
