@@ -62,17 +62,29 @@ ROWS: list[tuple[str, str, int]] = [
 ]
 
 NOTES = """\
-What changed: many propositional recurrences share one acceptance mark kept by a level counter
-(`generalized.py`), so `GF p1 & … & GF pn` no longer has 2^n transitions per state; a
-simulation reduction whose signatures outgrow their node budget, or whose refinement takes too
-many rounds (a chain of n states needs n), is given up and the automaton kept as built
-(`simulation.py`), instead of growing past 2.5 GB (the five response properties) or spending
-the work limit (the deep nestings); marks inside rejecting components are cleared before the
-generalized automaton is simulated (an until chain's n marks become one); pruning compares a
-successor set only with smaller ones; the guards' covers read cofactors off the BDD nodes, and
-simplification merges only operands with the same operator, so a conjunction of n
-propositions is near-linear; literal states no longer count against `--max-states` (6,400
-propositions: "state limit" before, for a 2-state automaton).
+The machine's load average was 7-9 during this run (other jobs on 2 cores), which inflates
+CPU seconds too (shared cores and caches) and makes a row vary by ±30 % from run to run; the
+ratios between the columns are the comparison.
+
+What changed (this round: time only, every automaton the same size as before):
+- the five response properties spent half their time in a reverse simulation whose signature
+  BDDs outgrew their node budget and was then given up; a reverse simulation now runs on
+  letter sets (`symplan/automata/letters.py`: a label over at most 12 variables is an integer,
+  one bit per letter), where a signature is a set of (class, letters) terms and cannot blow
+  up: it completes in a quarter of the time the BDDs took to give up (here it merges no
+  state), and wherever the BDD refinement finishes the two give the same classes (tested);
+- a memo per translation returns a simulation already computed on the same automaton (the
+  candidate degeneralizations and the rounds of a reduction meet the same ones often), charging
+  the steps it took then, so every limit decides as before;
+- the degeneralization ranks its candidate mark orders by the number of states the plain
+  construction builds (on the trimmed generalized automaton all of them are useful), with no
+  search for accepting cycles per order;
+- no trim after a reduction that changed nothing, and the guards' check walks shared nodes once.
+
+The round before (commit 118d4bd → 9418b22) made these formulas translate at all: one
+acceptance mark kept by a level counter for many propositional recurrences, simulations given
+up past a node budget or a round count, marks cleared inside rejecting components, near-linear
+conjunctions.
 """
 
 _CHILD = r"""
@@ -128,7 +140,20 @@ def measure(formula: str, max_states: int, path: str | None) -> str:
     return f"{out['states']} / {out['transitions']}, {out['seconds']:.2f}"
 
 
-def table(before: str | None) -> str:
+def least(formula: str, max_states: int, path: str | None, runs: int) -> str:
+    """Return ``measure``'s cell with the least CPU seconds of ``runs`` runs (the same result each time)."""
+    cells = [measure(formula, max_states, path) for _ in range(runs)]
+
+    def seconds(cell: str) -> float:
+        try:
+            return float(cell.rsplit(", ", 1)[1])
+        except (IndexError, ValueError):
+            return float("inf")
+
+    return min(cells, key=seconds)
+
+
+def table(before: str | None, runs: int = 1) -> str:
     head = "| formula | max states | states / transitions, CPU seconds |"
     rule = "|---|---|---|"
     if before is not None:
@@ -136,9 +161,10 @@ def table(before: str | None) -> str:
         rule += "---|"
     lines = [head, rule]
     for name, formula, max_states in ROWS:
-        row = f"| {name} | {max_states} | {measure(formula, max_states, None)} |"
+        after_cell = least(formula, max_states, None, runs)
+        row = f"| {name} | {max_states} | {after_cell} |"
         if before is not None:
-            row += f" {measure(formula, max_states, before)} |"
+            row += f" {least(formula, max_states, before, runs)} |"
         lines.append(row)
         print(row, file=sys.stderr, flush=True)
     return "\n".join(lines)
@@ -149,15 +175,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--write", action="store_true", help="rewrite benchmarks/translator_scale.md")
     ap.add_argument("--before", metavar="DIR", help="a checkout whose symplan to measure beside this one")
     ap.add_argument("--label", default="", help="what --before is (a commit), for the page")
+    ap.add_argument("--runs", type=int, default=1, help="runs per cell, the least CPU time shown (default 1)")
     args = ap.parse_args(argv)
-    body = table(args.before)
+    body = table(args.before, args.runs)
     text = (
         "# Translator at scale: the formulas that hung it or ended at a limit\n\n"
         "Regenerate with `.venv/bin/python benchmarks/translator_scale.py --write"
-        + (" --before DIR --label ..." if args.before else "") + "` "
+        + (" --before DIR --label ..." if args.before else "") + (f" --runs {args.runs}" if args.runs > 1 else "")
+        + "` "
         f"(Python {platform.python_version()}, {platform.machine()}, the 2-core development machine "
-        "shared with other jobs: CPU seconds of the child process, parsing excluded, one run each; "
-        f"each translation in its own process, killed after {TIMEOUT:.0f} s of wall clock, "
+        "shared with other jobs: CPU seconds of the child process, parsing excluded, "
+        + ("one run each; " if args.runs == 1 else f"the least of {args.runs} runs each; ")
+        + f"each translation in its own process, killed after {TIMEOUT:.0f} s of wall clock, "
         f"{MEMORY // 2**30} GB of address space)."
         + (f" \"Before\" is {args.label}, measured in the same run." if args.label else "")
         + "\n\n" + body + "\n\n" + NOTES
