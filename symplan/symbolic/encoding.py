@@ -26,6 +26,10 @@ What an encoding provides (all BDDs over the ``layout`` it is given):
                       fair-state fixpoints run on the states the system reaches (one forward
                       fixpoint over the system alone) instead of every valid code (default ``False``)
     valid(layout)     the codes that are states (default: all codes)
+    silent(layout)    optional: the *silent* states, which are not letters of the run's word — the
+                      automaton stays put there and they are never π-states nor accepting (default:
+                      none). A system that steps by time units and names only some instants as
+                      its states (a team between arrivals) marks the others silent.
     initial(layout)   the initial state(s), over ``cur`` bits
     label(layout, p)  the states where proposition ``p`` holds, over ``cur`` bits (false if none)
     relation(layout)  ``{w: R_w}``: for each distinct positive integer weight ``w`` the edges of
@@ -126,6 +130,10 @@ class SystemEncoding(ABC):
     def valid(self, layout: Layout) -> Any:
         """Return the codes that are states (default: every code of the fields)."""
         return layout.bdd.true
+
+    def silent(self, layout: Layout) -> Any:
+        """Return the silent states over ``cur`` bits (default: none; see the module docstring)."""
+        return layout.bdd.false
 
     @abstractmethod
     def initial(self, layout: Layout) -> Any:

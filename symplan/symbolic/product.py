@@ -1,7 +1,10 @@
 """Build the symbolic product P = T × B (paper, Def. 4.1) as one relation per integer weight.
 
 (q, s) → (q', s') iff q → q' in T and s –L(q)→ s' in B (the automaton reads the *source*
-label); initial states {q0} × S0; accepting Q × F; S_π = {(q, s) : π(L(q))}. Keeping one
+label); initial states {q0} × S0; accepting Q × F; S_π = {(q, s) : π(L(q))}. At a state the
+encoding calls *silent* (a team between arrivals) the automaton reads nothing and stays,
+s' = s, and such a state is neither accepting nor in S_π: it is not a letter of the word, only
+time passing between two letters. Keeping one
 relation per distinct weight (a partitioned relation) lets cost-layered searches step by an
 exact weight; ``step`` is their union, for the unit-step fixpoints.
 """
@@ -16,7 +19,7 @@ from ..errors import ModelError
 from .automaton import BuchiEncoding
 from .encoding import SystemEncoding, formula_bdd
 from .fixpoints import reachable
-from .layout import Layout
+from .layout import BUCHI, Layout
 from .manager import Manager
 
 __all__ = ["Product"]
@@ -43,7 +46,13 @@ class Product:
         buchi = BuchiEncoding(automaton, layout, label)
         valid = system.valid(layout) & buchi.valid
         valid_nxt = mgr.let(layout.cur_to_nxt, valid)
-        frame = buchi.delta & valid & valid_nxt
+        silent = system.silent(layout)
+        delta = buchi.delta
+        if silent != bdd.false:
+            delta = (delta & ~silent) | (silent & layout.nxt(BUCHI).eq(layout.cur(BUCHI)))
+        #: the silent states (over the system's ``cur`` bits; false for most systems)
+        self.silent = silent
+        frame = delta & valid & valid_nxt
         parts = {}
         for w, edges in sorted(system.relation(layout).items()):
             if not isinstance(w, int) or w <= 0:
@@ -61,8 +70,8 @@ class Product:
         #: the valid product states (the codes that name a state); the fixpoints run inside them.
         self.valid = valid
         self.initial = system.initial(layout) & buchi.initial & valid
-        self.accepting = buchi.accepting & valid
-        self.pi = formula_bdd(bdd, pi, label) & valid
+        self.accepting = buchi.accepting & valid & ~silent
+        self.pi = formula_bdd(bdd, pi, label) & valid & ~silent
         #: nodes of the per-weight partitions, shared nodes once: what the cost-layered searches image
         self.relation_nodes = mgr.shared_nodes(parts.values())
         #: nodes of their union ``step``: what the unit-step fixpoints (fair states, reachability) image

@@ -121,7 +121,8 @@ class _Solver:
         self.system_reachable: int | None = None
         if self.encoding.prune_unreachable:
             system_reach = p.system_reachable()
-            self.system_reachable = mgr.count(system_reach, len(self.layout.system_cur_vars))
+            # silent states are moments between states, not states of the system's runs
+            self.system_reachable = mgr.count(system_reach & ~p.silent, len(self.layout.system_cur_vars))
             within = within & system_reach
         fair = fair_states(p, within, [p.accepting, p.pi])
         self._lap("fair")
@@ -181,7 +182,7 @@ class _Solver:
         self._lap("witness")
         reachable = None
         if count_reachable:
-            reachable = mgr.count(reach.all(), self.layout.state_bits)
+            reachable = mgr.count(reach.all() & ~p.silent, self.layout.state_bits)
             self._lap("count_reachable")
         c, c_run = lasso_costs(p, prefix, suffix)
         if (want[0] is not None and c != want[0]) or (want[1] is not None and c_run != want[1]):

@@ -37,11 +37,13 @@ SOLVE_OPTIONS = frozenset({"backend", "reordering", "method", "max_memory"})
 
 
 def solve_team(team: Team, automaton: Buchi, pi: Formula, cost: str = "suffix", *, order: str = "blocks",
-               count_team_states: bool = True, **options: Any) -> TeamLasso:
+               steps: str = "unit", count_team_states: bool = True, **options: Any) -> TeamLasso:
     """Return an optimal team run accepted by ``automaton`` for the cost mode ``cost``.
 
     ``order`` is the team's variable order (``"blocks"``: robot after robot, or
-    ``"interleaved"``; see ``symplan.symbolic.team_encoding``). ``options`` go to
+    ``"interleaved"``; see ``symplan.symbolic.team_encoding``); ``steps`` its relation: ``"unit"``
+    (one time unit per step, silent codes between arrivals) or ``"event"`` (one relation per team
+    weight) — the same plans either way. ``options`` go to
     ``symplan.symbolic.solve`` (``backend``, ``reordering``, ``method``, ``max_memory``): they
     change the time, never the answer. Raises ``Infeasible`` when no team run satisfies the
     specification, ``ResourceLimit`` when the BDD manager runs out of its memory limit.
@@ -53,11 +55,11 @@ def solve_team(team: Team, automaton: Buchi, pi: Formula, cost: str = "suffix", 
     unknown = sorted(set(options) - SOLVE_OPTIONS)
     if unknown:  # before any work; e.g. max_team_states belongs to the explicit engine
         raise ModelError(f"unknown option(s) of the symbolic team engine: {', '.join(unknown)} "
-                         f"(it takes order, count_team_states, {', '.join(sorted(SOLVE_OPTIONS))})")
-    encoding = TeamEncoding(team, order=order)
+                         f"(it takes order, steps, count_team_states, {', '.join(sorted(SOLVE_OPTIONS))})")
+    encoding = TeamEncoding(team, order=order, steps=steps)
     lasso = solve(encoding, automaton, pi, cost, **options)
     stats = dict(lasso.stats)
-    stats["order"] = order
+    stats["order"], stats["steps"] = order, steps
     stats["product_states"] = lasso.product_states
     stats["reachable_product_states"] = lasso.reachable_states
     team_states = 0
@@ -68,13 +70,18 @@ def solve_team(team: Team, automaton: Buchi, pi: Formula, cost: str = "suffix", 
         team_states = team_reachable_states(encoding, backend=options.get("backend"),
                                             max_memory=options.get("max_memory"))
         stats["seconds"] = {**stats.get("seconds", {}), "team_states": time.perf_counter() - start}
+    # Read the run back as team states: a silent code (every robot travelling) is a moment between
+    # two of them, and the automaton did not move there, so dropping it drops nothing of the word.
+    states = [encoding.team_state(v) for v in (*lasso.prefix, *lasso.suffix)]
+    keep = [i for i, x in enumerate(states) if any(r == 0 for _, r in x)]
+    cut = len(lasso.prefix)
     return TeamLasso(
-        prefix=tuple(encoding.team_state(v) for v in lasso.prefix),
-        suffix=tuple(encoding.team_state(v) for v in lasso.suffix),
+        prefix=tuple(states[i] for i in keep if i < cut),
+        suffix=tuple(states[i] for i in keep if i >= cut),
         cost=lasso.cost,
         cost_run=lasso.cost_run,
         team_states=team_states,
-        buchi_path=lasso.buchi_path,
+        buchi_path=tuple(lasso.buchi_path[i] for i in keep),
         stats=stats,
     )
 
@@ -105,4 +112,4 @@ def team_reachable_states(encoding: TeamEncoding, *, backend: str | None = None,
         mgr = Manager(backend, False, max_memory, size_hint=encoding.num_states)
         g = _TeamGraph(mgr, encoding)
         reach = reachable(g, g.initial)
-        return mgr.count(reach, g.layout.state_bits)
+        return mgr.count(reach & ~encoding.silent(g.layout), g.layout.state_bits)

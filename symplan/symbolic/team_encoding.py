@@ -23,6 +23,20 @@ want) is a conjunction of per-robot parts and one shared constraint::
 least remaining time — exactly ``Team.moves``. Labels: ``r.p`` is robot ``r``'s ``p`` with
 ``r_r = 0``; ``p`` is their disjunction over the robots.
 
+**Time units** (``steps="unit"``, the default). The same team, one time unit per step: a single
+relation of weight 1, robots fully independent of each other,
+
+    R_1 = ⋀_i (r_i = 0 ∧ ⋁_c E_i^c(q_i, q_i') ∧ r_i' = c − 1)  ∨  (r_i > 0 ∧ q_i' = q_i ∧ r_i' = r_i − 1)
+
+and the codes where every robot travels (⋀_i r_i > 0) are *silent*: moments between two team
+states, which the automaton does not read (``SystemEncoding.silent``). A team edge of weight
+``w`` is then ``w`` unit steps through ``w − 1`` silent codes, so costs, runs and team states are
+those of the event-based relations; what changes is the work. The event-based form needs one
+relation per team weight and its cost-layered searches image each of them at every cost layer
+(1,140 of them on the exact testbed); in time units every cost layer is one image of one
+relation with no shared "some robot arrives" constraint, whose BDD is about the sum of the
+robots' parts. ``steps="event"`` keeps the event-based relations (benchmarks/team.md compares).
+
 **Variable order.** ``order="blocks"`` (default) puts each robot's bits together — its own
 system's order, then its remaining time — robot after robot; ``"interleaved"`` interleaves every
 field of every robot by significance. Each bit keeps its primed copy beside it either way (the
@@ -48,9 +62,11 @@ from .encoding import ExplicitEncoding, SystemEncoding
 from .grid_encoding import GridEncoding
 from .layout import Field, Layout, Vec, bits_for
 
-__all__ = ["TeamEncoding", "robot_encoding", "ORDERS"]
+__all__ = ["TeamEncoding", "robot_encoding", "ORDERS", "STEPS"]
 
 ORDERS = ("blocks", "times-first", "times-last", "interleaved")
+#: ``steps``: one relation of weight 1 with silent codes between arrivals, or one per team weight.
+STEPS = ("unit", "event")
 
 
 def robot_encoding(system: Any) -> tuple[SystemEncoding, frozenset[int]]:
@@ -147,10 +163,12 @@ class _Member:
 class TeamEncoding(SystemEncoding):
     """The team of ``team`` as one ``SystemEncoding`` (see the module docstring)."""
 
-    def __init__(self, team: Team, order: str = "blocks"):
+    def __init__(self, team: Team, order: str = "blocks", steps: str = "unit"):
         if order not in ORDERS:
             raise ValueError(f"unknown team variable order {order!r}; choose one of {', '.join(ORDERS)}")
-        self.team, self.order = team, order
+        if steps not in STEPS:
+            raise ValueError(f"unknown team steps {steps!r}; choose one of {', '.join(STEPS)}")
+        self.team, self.order, self.steps = team, order, steps
         self.members = tuple(_Member(i, team) for i in range(team.size))
         self._fields = tuple(f for m in self.members for f in (*m.fields, *((m.r_field,) if m.r_field else ())))
         #: mixed radix of ``state_index``: robot i's digit is ``q_i * W_i + r_i``.
@@ -209,6 +227,14 @@ class TeamEncoding(SystemEncoding):
                 u &= r.lt_const(m.max_weight)
         return u
 
+    def silent(self, layout: Layout) -> Any:
+        if self.steps == "event":
+            return layout.bdd.false
+        u = layout.bdd.true
+        for m in self.members:
+            u &= ~m.r_is(layout, "cur", 0)
+        return u
+
     def initial(self, layout: Layout) -> Any:
         u = layout.bdd.true
         for m in self.members:
@@ -237,6 +263,11 @@ class TeamEncoding(SystemEncoding):
             for f in m.fields:
                 u &= layout.nxt(f.name).eq(layout.cur(f.name))
             same.append(u)
+        if self.steps == "unit":
+            r_1 = bdd.true
+            for m, edges, stay in zip(self.members, moves, same):
+                r_1 &= self._robot_tick(layout, m, edges, stay)
+            return {1: r_1} if r_1 != bdd.false else {}
         arrives = bdd.false
         for m in self.members:
             arrives |= m.r_is(layout, "nxt", 0)
@@ -285,6 +316,19 @@ class TeamEncoding(SystemEncoding):
             else:
                 u = layout.bdd.false
             self._labels[key] = u
+        return u
+
+    @staticmethod
+    def _robot_tick(layout: Layout, m: _Member, edges: Mapping[int, Any], stay: Any) -> Any:
+        """Return robot ``m``'s part of one time unit: at a state it picks an edge, else travels on by 1."""
+        bdd = layout.bdd
+        pick = bdd.false
+        for c, e in edges.items():
+            pick |= e & m.r_is(layout, "nxt", c - 1)
+        u = m.r_is(layout, "cur", 0) & pick
+        r, r1 = m.r(layout, "cur"), m.r(layout, "nxt")
+        if r is not None and r1 is not None:
+            u |= stay & r.ge_const(1) & r.eq_plus(r1, 1)
         return u
 
     @staticmethod

@@ -27,7 +27,7 @@ from symplan.ltl.parse import parse, parse_propositional
 from symplan.ltl.translate import translate
 from symplan.symbolic.layout import Layout
 from symplan.symbolic.team import ORDERS, solve_team
-from symplan.symbolic.team_encoding import TeamEncoding
+from symplan.symbolic.team_encoding import STEPS, TeamEncoding
 from symplan.systems.grid import GridView, explicit_system, grid_spec
 from symplan.team.model import team_of
 from symplan.team.plan import plan_team
@@ -65,11 +65,42 @@ def _domain(team, enc):
     return set(product(*per_robot))
 
 
+def _team_moves(enc, steps, domain, layout, valid, valid_nxt):
+    """Return the encoding's team edges (x, y, w); in time units, unit steps chained through silent codes."""
+    unit = set()
+    for w, r in enc.relation(layout).items():
+        unit |= {(x, y, w) for x, y in _decode(layout, enc, r & valid & valid_nxt, ("cur", "nxt"))}
+    if steps == "event":
+        return unit
+    after: dict = {}
+    for x, y, w in unit:
+        assert w == 1
+        after.setdefault(x, set()).add(y)
+
+    def silent(x):
+        return all(r > 0 for _, r in x)
+
+    edges = set()
+    for x in domain:
+        if silent(x):
+            # between arrivals time just passes: one successor, every robot one unit nearer
+            assert after.get(x, set()) <= {tuple((q, r - 1) for q, r in x)}, x
+            continue
+        for y in after.get(x, ()):
+            w = 1
+            while silent(y):
+                (y,) = after[y]
+                w += 1
+            edges.add((x, y, w))
+    return edges
+
+
+@pytest.mark.parametrize("steps", STEPS)
 @pytest.mark.parametrize("order", ORDERS)
 @pytest.mark.parametrize("seed", range(12))
-def test_the_encoding_is_the_team_system_of_the_definition(seed, order):
+def test_the_encoding_is_the_team_system_of_the_definition(seed, order, steps):
     team = random_team(random.Random(seed))
-    enc = TeamEncoding(team, order=order)
+    enc = TeamEncoding(team, order=order, steps=steps)
     layout = Layout(dd.cudd.BDD(), enc.fields, 0, bit_order=enc.bit_order)
     valid = enc.valid(layout)
     valid_nxt = layout.bdd.let(layout.cur_to_nxt, valid)
@@ -79,32 +110,31 @@ def test_the_encoding_is_the_team_system_of_the_definition(seed, order):
     for prop in sorted(team.propositions):
         want = {x for x in domain if prop in team.label(x)}
         assert _decode(layout, enc, enc.label(layout, prop) & valid, ("cur",)) == want, prop
-    want_edges = {(x, y, w) for x in domain for y, w in team.moves(x)}
-    got_edges = set()
-    for w, r in enc.relation(layout).items():
-        got_edges |= {(x, y, w) for x, y in _decode(layout, enc, r & valid & valid_nxt, ("cur", "nxt"))}
-    assert got_edges == want_edges, f"seed {seed}"
+    want_silent = {x for x in domain if all(r > 0 for _, r in x)} if steps == "unit" else set()
+    assert _decode(layout, enc, enc.silent(layout) & valid, ("cur",)) == want_silent
+    want_edges = {(x, y, w) for x in domain - want_silent for y, w in team.moves(x)}
+    assert _team_moves(enc, steps, domain, layout, valid, valid_nxt) == want_edges, f"seed {seed}"
 
 
 # -- 2. against the explicit engine and the oracle ----------------------------------------------
 @pytest.mark.parametrize("block", range(AGREE_BLOCKS))
 def test_both_team_engines_agree(block):
-    """Same optimum, same infeasibility, same reachable team states; every variable order takes part."""
+    """Same optimum, same infeasibility, same reachable team states; every variable order and both steps take part."""
     both = 0
     for seed in range(block * N_AGREE // AGREE_BLOCKS, (block + 1) * N_AGREE // AGREE_BLOCKS):
         rng = random.Random(10_000 + seed)
         team = random_team(rng)
         formula, pi_text = rng.choice(FORMULAS), rng.choice(PIS)
         automaton, pi = _automaton(formula, pi_text), parse_propositional(pi_text)
-        order = ORDERS[seed % len(ORDERS)]
-        where = f"seed {seed} ({order}): {formula!r}, pi {pi_text!r}"
+        order, steps = ORDERS[seed % len(ORDERS)], STEPS[seed // len(ORDERS) % len(STEPS)]
+        where = f"seed {seed} ({order}, {steps}): {formula!r}, pi {pi_text!r}"
         for mode in ("suffix", "run", "lex"):
             try:
                 want = explicit_solve(team, automaton, pi, mode)
             except Infeasible:
                 want = None
             try:
-                got = solve_team(team, automaton, pi, mode, order=order)
+                got = solve_team(team, automaton, pi, mode, order=order, steps=steps)
             except Infeasible:
                 assert want is None, f"{where} {mode}: symbolic infeasible, explicit planned"
                 continue
