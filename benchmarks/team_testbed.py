@@ -42,6 +42,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--step", default="10", help="round lengths up to a multiple of this many inches (0: exact)")
     parser.add_argument("--robots", type=int, default=2)
     parser.add_argument("--engine", default="explicit", choices=("explicit", "symbolic", "auto"))
+    parser.add_argument("--steps", default=None, choices=("unit", "event"),
+                        help="the symbolic team relation (default: the engine's, time units)")
     parser.add_argument("--cost", default="suffix", choices=("suffix", "run", "lex"))
     parser.add_argument("--cases", default="A,B,C,D,E,F,G")
     args = parser.parse_args(argv)
@@ -59,7 +61,8 @@ def main(argv: list[str] | None = None) -> int:
         mission = missions.case(case)
         one = symplan.plan(ts, mission.formula, mission.pi, engine="explicit", cost=args.cost)
         start = time.perf_counter()
-        team = plan_team(robots, mission.formula, mission.pi, engine=args.engine, cost=args.cost)
+        options = {} if args.steps is None else {"steps": args.steps}
+        team = plan_team(robots, mission.formula, mission.pi, engine=args.engine, cost=args.cost, **options)
         seconds = time.perf_counter() - start
         print(f"| {case} | {team.buchi_states} | {num(one.cost)} | {num(team.cost)} | "
               f"{float(team.cost / one.cost):.2f} | {num(team.cost_run)} | {num(team.period)} | "

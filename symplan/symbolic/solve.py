@@ -124,6 +124,7 @@ class _Solver:
             # silent states are moments between states, not states of the system's runs
             self.system_reachable = mgr.count(system_reach & ~p.silent, len(self.layout.system_cur_vars))
             within = within & system_reach
+            self._lap("system_reach")
         fair = fair_states(p, within, [p.accepting, p.pi])
         self._lap("fair")
         # The states the initial ones reach, explored only as far as the probes ask.
