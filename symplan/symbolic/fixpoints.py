@@ -121,13 +121,12 @@ def fair_segment_states(g: Any, start: Any) -> Any:
     z = start
     while True:
         mgr.counters.fixpoint_iterations += 1
-        y = g.pre_f(z) & z
-        while True:
+        # μY by rings, imaging the smaller of the newest ring and Y (as ``until`` does)
+        y = ring = g.pre_f(z) & z
+        while ring != mgr.false:
             mgr.counters.fixpoint_iterations += 1
-            y_new = y | (g.pre(y) & z)
-            if y_new == y:
-                break
-            y = y_new
+            ring = g.pre(_smaller(ring, y)) & z & ~y
+            y |= ring
         if y == z:
             mgr.observe(z)
             return z
