@@ -42,6 +42,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--step", default="10", help="round lengths up to a multiple of this many inches (0: exact)")
     parser.add_argument("--robots", type=int, default=2)
     parser.add_argument("--engine", default="explicit", choices=("explicit", "symbolic", "auto"))
+    parser.add_argument("--steps", default=None, choices=("unit", "event"),
+                        help="the symbolic team relation (default: the engine's, time units)")
     parser.add_argument("--cost", default="suffix", choices=("suffix", "run", "lex"))
     parser.add_argument("--cases", default="A,B,C,D,E,F,G")
     parser.add_argument("--max-team-states", type=int, default=None,
@@ -54,6 +56,8 @@ def main(argv: list[str] | None = None) -> int:
         options["max_team_states"] = args.max_team_states
     if args.procedure is not None:
         options["procedure"] = args.procedure
+    if args.steps is not None:
+        options["steps"] = args.steps
     missions = load_missions()
     ts = rounded(load_system(missions.system), Fraction(args.step))
     robots = {f"car{i + 1}": ts for i in range(args.robots)}
