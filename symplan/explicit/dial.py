@@ -34,18 +34,19 @@ INF = 2**62
 
 
 class Csr:
-    """Adjacency of product vertices: ``indptr`` (n + 1), neighbour ``nbr`` and ``weight`` per edge.
+    """Adjacency of product vertices: ``indptr`` (n + 1), neighbour ``nbr`` per edge, and edge ``e``'s
+    weight ``table[index[e]]`` (the product's own one-byte-or-so classes: no weight array per edge).
 
     ``least`` is the least weight (≥ 1), the width of a cost bucket.
     """
 
-    __slots__ = ("indptr", "deg", "nbr", "weight", "n", "least")
+    __slots__ = ("indptr", "deg", "nbr", "index", "table", "n", "least")
 
-    def __init__(self, indptr: np.ndarray, nbr: np.ndarray, weight: np.ndarray, least: int) -> None:
-        self.indptr, self.nbr, self.weight = indptr, nbr, weight
+    def __init__(self, indptr: np.ndarray, nbr: np.ndarray, index: np.ndarray, table: np.ndarray) -> None:
+        self.indptr, self.nbr, self.index, self.table = indptr, nbr, index, table
         self.deg = np.diff(indptr)
         self.n = len(indptr) - 1
-        self.least = max(1, int(least))
+        self.least = max(1, int(table[0])) if len(table) else 1
 
 
 class Dial:
@@ -142,7 +143,7 @@ class Dial:
         g = self.g
         v = labels >> 1
         rows, e = expand_rows(g.indptr[v], g.deg[v])
-        nc = costs[rows] + g.weight[e]
+        nc = costs[rows] + g.table[g.index[e]]
         keep = nc <= self.bound
         if not keep.all():
             rows, e, nc = rows[keep], e[keep], nc[keep]

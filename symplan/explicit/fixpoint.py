@@ -79,17 +79,11 @@ class FixpointSearch:
         self.stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**31 else np.int64)
         self.stop_index[self.s_vertices] = np.arange(ns)
         self.accepting = prod.accepting.astype(np.uint8)
-        w = prod.weights
-        least, most = (int(w.min()), int(w.max())) if len(w) else (1, 1)
-        self.forward = Csr(prod.indptr, prod.indices, w, least)
-        # the backward adjacency is this search's own memory: int32 weights where they fit
-        order = np.argsort(prod.indices, kind="stable")
-        rev_indptr = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(prod.indices, minlength=n), out=rev_indptr[1:])
-        rev_w = w[order].astype(np.int32) if most < 2**31 else w[order]
-        src = np.repeat(np.arange(n, dtype=prod.indices.dtype), np.diff(prod.indptr))
-        self.backward = Csr(rev_indptr, src[order], rev_w, least)
-        del order, src
+        table = prod.weight_table
+        most = int(table[-1]) if len(table) else 1
+        self.forward = Csr(prod.indptr, prod.indices, prod.weight_index, table)
+        rev_indptr, sources, rev_index = prod.reverse()
+        self.backward = Csr(rev_indptr, sources, rev_index, table)
         self.upper = max(1, n * most)  # no minimum segment is longer (a simple path)
         # the work limit: cost buckets settled over all searches (a bucket is a few numpy calls,
         # ~0.1 ms on small ones: 10⁷ is hours; grids and random graphs of 10⁵–10⁶ states settle 350–2,600)

@@ -26,10 +26,10 @@ __all__ = ["plan", "applies"]
 
 def applies(prod: Product) -> bool:
     """Tell whether the fixpoint search is exact here: int64 weights and segment costs within its range."""
-    w = prod.weights
-    if w.dtype == object:
+    table = prod.weight_table
+    if table.dtype == object:
         return False
-    return not len(w) or prod.num_vertices * int(w.max()) < 2**60
+    return not len(table) or prod.num_vertices * int(table[-1]) < 2**60
 
 
 def _first_visits(prod: Product, fs: FixpointSearch) -> tuple[np.ndarray, np.ndarray, Callable[[int], list[int]]]:

@@ -70,7 +70,6 @@ from typing import Any, cast
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
 from ..automata.buchi import Buchi
 from ..errors import Infeasible
@@ -158,17 +157,13 @@ def prefer_fixpoint(prod: Product) -> bool:
 
 def _has_fair_cycle(prod: Product) -> bool:
     """Tell whether some cycle of the product passes both F and S (an SCC with both, not trivial)."""
-    n = prod.num_vertices
-    if n == 0:
+    if prod.num_vertices == 0:
         return False
-    g = sp.csr_matrix((np.ones(prod.num_edges), prod.indices, prod.indptr), shape=(n, n))
-    k, comp = connected_components(g, directed=True, connection="strong")
-    src = prod.edge_sources()
-    inner = np.zeros(k, dtype=bool)
-    inner[comp[src][comp[src] == comp[prod.indices]]] = True  # an edge inside: nontrivial
+    comp, cyclic = prod.strong_components()
+    k = len(cyclic)
     has_f = np.bincount(comp, weights=prod.accepting, minlength=k) > 0
     has_s = np.bincount(comp, weights=prod.pi, minlength=k) > 0
-    return bool((inner & has_f & has_s).any())
+    return bool((cyclic & has_f & has_s).any())
 
 
 def _first_pi(prod: Product, graph: SegmentGraph) -> tuple[np.ndarray, np.ndarray, Callable[[int], list[int]]]:
