@@ -99,6 +99,9 @@ class Layout:
             order += [self.bit(name, level, "src") for name, level in bits]
         bdd.declare(*order)
         self.order = tuple(order)
+        # every field's bit names per copy, computed once: the witness builds a cube per state
+        self._bits = {(f.name, c): tuple(self.bit(f.name, level, c) for level in reversed(range(f.width)))
+                      for f in self.fields for c in _COPIES}
         self.flag = _FLAG
         self.vars = {c: tuple(self.field_bits(f.name, c) for f in self.fields) for c in _COPIES}
         self.cur_vars = self._all("cur")
@@ -120,7 +123,7 @@ class Layout:
 
     def field_bits(self, name: str, copy: str = "cur") -> tuple[str, ...]:
         """Return the variable names of a field, most significant bit first."""
-        return tuple(self.bit(name, level, copy) for level in reversed(range(self._width[name])))
+        return self._bits[name, copy]
 
     def width(self, name: str) -> int:
         """Return the number of bits of field ``name``."""

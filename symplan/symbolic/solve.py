@@ -38,7 +38,7 @@ from .manager import Manager, resource_guard
 from .product import Product
 from .segments import BoundedSegments, PairTable, SegmentGraph
 from .threshold import least_integer_threshold, least_threshold
-from .witness import (CheapestPaths, State, cheapest_path, expand_segment, fair_cycle, lasso_costs, pick_state,
+from .witness import (State, expand_segment, fair_cycle, lasso_costs, nearest_state, pick_state, ring_path,
                       segment_path)
 
 __all__ = ["solve", "METHODS"]
@@ -142,7 +142,7 @@ class _Solver:
             upper = max(1, mgr.count(p.valid, self.layout.state_bits)) * max(p.weights)
             search = partial(least_integer_threshold, segments, upper=upper)
         # First π-visits (the transient counts for run and lex), explored only as far as asked.
-        first = ForwardSearch(p, p.initial, stop=p.pi)
+        first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
 
         def fair_cycle_exists(g: Any, warm: Any) -> Any:
             # a fair cycle of segments ≤ τ that a run can reach (the fixpoint ran on valid states)
@@ -209,11 +209,11 @@ class _Solver:
     # -- witnesses ------------------------------------------------------------------------
     def _suffix_witness(self, table: PairTable, g: SegmentGraph, w: Any) -> tuple[list[State], list[State]]:
         p, mgr = self.p, self.mgr
-        # The cycle is sought near the first fixpoint state the run can reach, then the prefix to it.
-        paths = CheapestPaths(p, p.initial, mgr.true)
-        near = paths.to(w)[-1]
+        # The cycle is sought near the first fixpoint state the run can reach, then the prefix to it
+        # (C ignores the prefix: fewest steps, through the rings the probes already searched).
+        near = nearest_state(p, self.forward, w)
         cycle = self._concrete_cycle(table, g, fair_cycle(g, w, p, near))
-        path = paths.to(_union(mgr, [p.layout.cube(x) for x in cycle]))
+        path = ring_path(p, self.forward, _union(mgr, [p.layout.cube(x) for x in cycle]))
         k = cycle.index(path[-1])
         return path[:-1], cycle[k:] + cycle[:k]
 
@@ -235,7 +235,7 @@ class _Solver:
         s_cycle = fair_cycle(g, w, p, start)
         s_path = segment_path(g, p, start, _union(mgr, [lay.cube(x) for x in s_cycle]), w)
         cycle = self._concrete_cycle(table, g, s_cycle)
-        first = cheapest_path(p, p.initial, lay.cube(lead[0]), ~p.pi)
+        first = ring_path(p, self.first, lay.cube(lead[0]))  # the time before the first π-visit is free
         states = first[:-1]
         for a, b in zip(lead, lead[1:]):
             states += expand_segment(table, a, b, False, tau_lead)[:-1]

@@ -5,7 +5,11 @@ segment graph: pick a segment through F inside the final fixpoint, search forwar
 keeping rings; if its start is reached, backtrack a chain of segments closing the cycle; else
 shrink the region to the forward set of its end (which still holds a fair cycle) and retry.
 Each segment is then expanded into a concrete minimum-cost path by backtracking through the pair
-table's cost layers; the prefix comes from a cost-layered forward search over the product.
+table's cost layers. The prefix is the fewest-step path through the rings of a forward search
+the threshold probes already ran (``ring_path``): no cost mode weighs the time before the first
+π-visit, and cost C ignores the whole prefix, so its cost is free and the search costs no new image.
+A cost-layered forward search over the product (``CheapestPaths``) remains for callers that want
+the cheapest prefix.
 """
 
 from __future__ import annotations
@@ -13,11 +17,12 @@ from __future__ import annotations
 from typing import Any
 
 from .dial import CostLayers
+from .fixpoints import ForwardSearch
 from .product import Product
 from .segments import PairTable, SegmentGraph
 
 __all__ = ["pick_state", "fair_cycle", "segment_path", "expand_segment", "cheapest_path", "CheapestPaths",
-           "lasso_costs"]
+           "nearest_state", "ring_path", "lasso_costs"]
 
 State = tuple[int, ...]
 
@@ -131,6 +136,32 @@ def _flag_before(table: PairTable, state: State, flag: bool) -> Any:
     if table.product.contains(table.accepting, state):
         return table.mgr.true
     return table.flag
+
+
+def nearest_state(p: Product, search: ForwardSearch, targets: Any) -> State:
+    """Return a state of ``targets`` that ``search`` reaches in the fewest steps (``RuntimeError`` if none)."""
+    return pick_state(p, search.rings[_first_ring(p, search, targets)] & targets)
+
+
+def ring_path(p: Product, search: ForwardSearch, targets: Any) -> list[State]:
+    """Return a fewest-step path from ``search``'s initial states into ``targets``, backtracked through its rings.
+
+    The rings are the search's own (resumed only if ``targets`` lies beyond them); a path steps
+    only out of states the search expanded (not out of its ``stop`` states).
+    """
+    lay = p.layout
+    k = _first_ring(p, search, targets)
+    path = [pick_state(p, search.rings[k] & targets)]
+    for j in range(k - 1, -1, -1):
+        path.append(pick_state(p, search.rings[j] & ~search.stop & search.g.pre(lay.cube(path[-1]))))
+    return path[::-1]
+
+
+def _first_ring(p: Product, search: ForwardSearch, targets: Any) -> int:
+    mgr = p.mgr
+    if search.meet(targets) == mgr.false:
+        raise RuntimeError("internal error: the prefix target is not reachable")
+    return next(i for i, r in enumerate(search.rings) if r & targets != mgr.false)
 
 
 def cheapest_path(p: Product, sources: Any, targets: Any, expandable: Any) -> list[State]:
