@@ -64,6 +64,7 @@ def test_symbolic_matches_explicit_and_verifies(block):
         system, automaton, pi, formula = case
         brute = brute_force_costs(system, automaton, pi, 5) if seed % 3 == 0 else None
         backends = [("cudd", "pairs")] + [("autoref", "pairs")] * (seed % 5 == 0) + [("cudd", "seg")] * (seed % 4 == 1)
+        backends += [("cudd", "counter")] * (seed % 2 == 0)
         for mode in ("suffix", "run", "lex"):
             ref = solve_or_none(explicit_solve, system, automaton, pi, mode)
             auto = solve_or_none(auto_solve, system, automaton, pi, mode)

@@ -1,7 +1,7 @@
 """One planner test suite, run against both engines (as dd's tests/common.py runs against its backends).
 
 Every test takes the ``engine`` fixture: a ``solve(system, automaton, pi, cost, **options) -> Lasso``.
-The symbolic engine runs with both BDD backends, and with its second decision procedure (``seg``).
+The symbolic engine runs with both BDD backends, and with its other decision procedures (``seg``, ``counter``).
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ ENGINES = {
     "symbolic-cudd": lambda *a, **k: symbolic_solve(*a, backend="cudd", **k),
     "symbolic-autoref": lambda *a, **k: symbolic_solve(*a, backend="autoref", **k),
     "symbolic-seg": lambda *a, **k: symbolic_solve(*a, method="seg", **k),
+    "symbolic-counter": lambda *a, **k: symbolic_solve(*a, method="counter", **k),
     "auto": auto_solve,
 }
 

@@ -17,6 +17,10 @@ Interleaving each bit with its primed copy keeps relations small (a 2^20-state g
 grew from ~160 nodes to ~3 million without it); interleaving x with y helps grids 13–24×
 (both measured).
 
+The ``counter`` decision procedure adds, on demand, a *cost counter* (``Layout.counter``): bits
+``_k0, _k0', _k1, …`` declared below everything else, each beside its primed copy, as many as the
+largest threshold probed needs (declared bits are never removed, so later probes reuse them).
+
 A field's bits as a bit vector (``Layout.cur(name)``) is a ``Vec``; its arithmetic lives in
 ``bitvec``.
 """
@@ -99,6 +103,7 @@ class Layout:
             order += [self.bit(name, level, "src") for name, level in bits]
         bdd.declare(*order)
         self.order = tuple(order)
+        self._counter: list[tuple[str, str]] = []  # (cur, nxt) names of the cost counter's bits, low first
         # every field's bit names per copy, computed once: the witness builds a cube per state
         self._bits = {(f.name, c): tuple(self.bit(f.name, level, c) for level in reversed(range(f.width)))
                       for f in self.fields for c in _COPIES}
@@ -112,6 +117,20 @@ class Layout:
         self.nxt_to_cur = dict(zip(self.nxt_vars, self.cur_vars))
         self.cur_to_src = dict(zip(self.cur_vars, self.src_vars))
         self.src_to_cur = dict(zip(self.src_vars, self.cur_vars))
+
+    def counter(self, width: int) -> tuple[Vec, Vec]:
+        """Return the cost counter (current, next) as bit vectors of at least ``width`` bits, declaring new ones.
+
+        The counter is as wide as the widest one asked for so far: a set built over a narrower one
+        leaves the new (more significant) bits free, so callers bound the counter from above.
+        """
+        have = len(self._counter)
+        if width > have:
+            new = [(f"_k{level}", f"_k{level}'") for level in range(have, width)]
+            self.bdd.declare(*[b for pair in new for b in pair])
+            self._counter += new
+        bits = self._counter[::-1]  # most significant first
+        return Vec(self.bdd, [c for c, _ in bits]), Vec(self.bdd, [n for _, n in bits])
 
     def _all(self, copy: str) -> tuple[str, ...]:
         return tuple(b for f in self.fields for b in self.field_bits(f.name, copy))

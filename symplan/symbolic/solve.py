@@ -31,6 +31,7 @@ from ..errors import Infeasible, ModelError
 from ..ltl.syntax import Formula
 from ..result import MAX_GAP_MODES, Lasso
 from ..systems.ts import WeightedTS
+from .counter import plan as counter_plan
 from .encoding import ExplicitEncoding, SystemEncoding
 from .fixpoints import ForwardSearch, backward_rings, fair_segment_states, fair_states
 from .layout import Layout
@@ -43,7 +44,7 @@ from .witness import (State, expand_segment, fair_cycle, lasso_costs, nearest_st
 
 __all__ = ["solve", "METHODS"]
 
-METHODS = ("pairs", "seg")
+METHODS = ("pairs", "seg", "counter")
 
 
 def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
@@ -132,15 +133,19 @@ class _Solver:
         self._lap("reach")
         s = self.s = p.pi & fair
         self.fair = fair
+        if self.method == "counter":  # no segments: a cost counter reset at π (counter.py)
+            self.table = None
+            first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
+            prefix, suffix, want = counter_plan(p, self.cost, fair, reach, first, self._upper(), self._lap)
+            self._lap("witness")
+            return self._finish(prefix, suffix, want, None, count_reachable)
         if self.method == "pairs":
             self.table = PairTable(p, s, fair)
             search = partial(least_threshold, self.table)
         else:
             self.table = None
             segments = self.segments = BoundedSegments(p, s, fair)
-            # a minimum-cost segment visits each valid product state at most once
-            upper = max(1, mgr.count(p.valid, self.layout.state_bits)) * max(p.weights)
-            search = partial(least_integer_threshold, segments, upper=upper)
+            search = partial(least_integer_threshold, segments, upper=self._upper())
         # First π-visits (the transient counts for run and lex), explored only as far as asked.
         first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
 
@@ -179,9 +184,20 @@ class _Solver:
             prefix, suffix = self._lex_witness(table, g_b, rings, hit, g_star, w_star)
             want = (tau, b)
         self._lap("witness")
+        return self._finish(prefix, suffix, want, table, count_reachable)
+
+    def _upper(self) -> int:
+        """Return a bound on the optimum: a minimum-cost segment visits each valid product state at most once."""
+        p = self.p
+        return max(1, self.mgr.count(p.valid, self.layout.state_bits)) * max(p.weights)
+
+    def _finish(self, prefix: list[State], suffix: list[State], want: tuple[int | None, int | None],
+                table: PairTable | None, count_reachable: bool) -> Lasso:
+        """Check the witness's costs against the thresholds found and return the run."""
+        p, mgr = self.p, self.mgr
         reachable = None
         if count_reachable:
-            reachable = mgr.count(reach.all(), self.layout.state_bits)
+            reachable = mgr.count(self.forward.all(), self.layout.state_bits)
             self._lap("count_reachable")
         c, c_run = lasso_costs(p, prefix, suffix)
         if (want[0] is not None and c != want[0]) or (want[1] is not None and c_run != want[1]):
@@ -253,7 +269,7 @@ class _Solver:
         return states
 
     # -- result ---------------------------------------------------------------------------
-    def _lasso(self, prefix: list[State], suffix: list[State], c: int, c_run: int, table: PairTable,
+    def _lasso(self, prefix: list[State], suffix: list[State], c: int, c_run: int, table: PairTable | None,
                reachable: int | None) -> Lasso:
         lay, enc, mgr = self.layout, self.encoding, self.mgr
         index = [enc.state_index(lay.system_values(x)) for x in prefix + suffix]
@@ -278,8 +294,8 @@ class _Solver:
             "fixpoint_iterations": counters.fixpoint_iterations,
             "image_ops": counters.image_ops,
             "image_ops_per_phase": dict(counters.phase_images),
-            "cost_layers": table.layer_count,
-            "segment_costs": len(table.costs),
+            "cost_layers": table.layer_count if table is not None else 0,
+            "segment_costs": len(table.costs) if table is not None else 0,
             "seconds": dict(counters.seconds),
             "reachable_system_states": self.system_reachable,
         }

@@ -12,12 +12,22 @@ the answer of the smallest holding threshold found so far, as a warm start for t
 from __future__ import annotations
 
 import bisect
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
 
 from ..errors import Infeasible
-from .segments import BoundedSegments, PairTable, SegmentGraph
+from .segments import PairTable, SegmentGraph
 
 __all__ = ["least_threshold", "least_integer_threshold"]
+
+
+class IntegerGraphs(Protocol):
+    """What ``least_integer_threshold`` probes: a graph per integer threshold (``seg``, ``counter``)."""
+
+    mgr: Any
+    product: Any
+
+    def graph(self, tau: int) -> Any: ...
+
 
 #: predicate(graph, warm) -> its witness data when it holds at graph.tau, else None.
 Predicate = Callable[[Any, Any], Any]  # (a SegmentGraph or a BoundedGraph, a warm start) -> data or None
@@ -60,11 +70,11 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
     return table.costs[hi], g_hi, data_hi
 
 
-def least_integer_threshold(segments: BoundedSegments, holds: Predicate, lower: int,
+def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: int,
                             upper: int) -> tuple[int, Any, Any]:
     """Return ``(τ, graph, data)`` for the least integer τ in [``lower``, ``upper``] where ``holds`` is not None.
 
-    The ``seg`` procedure has no table of segment costs to bisect over, so it searches the
+    The ``seg`` and ``counter`` procedures have no table of segment costs to bisect over, so it searches the
     integers: doubling from the least weight, then bisection. The least τ is a segment cost
     anyway (feasibility only changes there). Raises ``Infeasible`` beyond ``upper``.
     """

@@ -17,7 +17,7 @@ KEY = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lam
 
 @pytest.mark.parametrize("name", ["A", "B", "D", "F"])
 @pytest.mark.parametrize("n, seed", [(3, 0), (5, 1), (6, 2)])
-@pytest.mark.parametrize("method", ["pairs", "seg"])
+@pytest.mark.parametrize("method", ["pairs", "seg", "counter"])
 def test_grid_encoding_plans_like_the_explicit_grid(name, n, seed, method):
     m = mission(name)
     spec = grid_spec(n, seed=seed)

@@ -20,7 +20,7 @@ from tests.oracle import check_lasso
 
 UPLOAD = Prop("upload")
 MODES = ("suffix", "run", "lex")
-METHODS = ("pairs", "seg")
+METHODS = ("pairs", "seg", "counter")
 
 
 def system(states: dict[str, tuple[str, ...]], edges: list[tuple[str, str, int]], initial: str) -> WeightedTS:

@@ -18,7 +18,7 @@ AUTOMATON = translate(specification(parse("GF gather & GF recharge"), PI))
 
 
 @pytest.mark.parametrize("backend", ["cudd", "autoref"])
-@pytest.mark.parametrize("method", ["pairs", "seg"])
+@pytest.mark.parametrize("method", ["pairs", "seg", "counter"])
 def test_stats_name_the_backend_method_and_work_done(backend, method):
     lasso = solve(FIG2, AUTOMATON, PI, backend=backend, method=method)
     s = lasso.stats

@@ -1,0 +1,216 @@
+"""The ``counter`` decision procedure: the cost since the last π-visit as bits of the state, reset at π.
+
+For a threshold τ the product is extended by a counter k ∈ 0..τ. An edge v → v' of weight w leads
+from (v, k) to (v', 0) when v' satisfies π and to (v', k + w) otherwise, and exists only while
+k + w ≤ τ. Started at a π-state with k = 0, a path of this *counter graph* is a product path whose
+every gap between π-visits is at most τ, and since weights are positive an infinite one visits π
+every τ time units at most. So
+
+    W(τ)  = the counter states with a path visiting F infinitely often (one Büchi fixpoint,
+            ``fixpoints.fair_states`` with the single condition F), and
+    W(τ) ∩ {k = 0} ∩ S = the S-states with a fair cycle of segments ≤ τ (the pair table's W(τ)).
+
+No source bits and no table: each probe builds its relation (the partitions with ⌈log₂(τ+1)⌉
+counter bits beside them) and runs one fixpoint. It pays where the pair table's items — pairs of
+a source and a state — are large BDDs while the optimum is small (aperiodic road grids: the
+table's source bits double the variables the irregular lengths already make expensive), and
+loses where the optimum is large (far lots: each probe walks ~τ rings, and the integer search
+probes ~2 log τ times where the table probes its few arrival costs).
+
+The witness comes from the counter graph itself (``lasso_in``): a fewest-step path from a start
+to the nearest F-state of W(τ), then back to it inside W(τ) — onion rings, no segment expansion.
+The cost modes use it as the pair-table search does (``solve``):
+
+    suffix  least τ with a reachable state of W(τ)
+    run     least τ with a first π-visit in W(τ) (at k = 0; the time before it is free)
+    lex     τ* for C, then the least b ≥ τ* such that a first π-visit reaches, in the counter
+            graph of b, a π-state of W(τ*) at k = 0 (there the two counters agree)
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from .bitvec import bits_for
+from .fixpoints import ForwardSearch, backward_rings, fair_states
+from .product import Product
+from .threshold import least_integer_threshold
+from .witness import State, nearest_state, ring_path
+
+__all__ = ["CounterGraph", "CounterSearch", "lasso_in", "plan"]
+
+#: a counter-graph state: the product state and the counter's value
+CState = tuple[State, int]
+
+
+class CounterGraph:
+    """The counter graph of threshold ``tau`` (module docstring): ``pre``, ``post``, its states' cubes."""
+
+    def __init__(self, p: Product, tau: int, region: Any):
+        self.p, self.mgr, self.tau = p, p.mgr, tau
+        lay, mgr = p.layout, p.mgr
+        self.k, self.k1 = k, k1 = lay.counter(bits_for(tau + 1))
+        pi_next = mgr.let(lay.cur_to_nxt, p.pi)
+        reset = pi_next & k1.eq_const(0)
+        rel = mgr.false
+        for w, r in p.parts.items():
+            if w <= tau:
+                rel |= r & k.le_const(tau - w) & (reset | (~pi_next & k1.eq_plus(k, w)))
+        self.relation = rel
+        #: the counter states a run can be in: inside ``region``, k ≤ τ, and k = 0 at π-states
+        self.domain = region & k.le_const(tau) & (~p.pi | k.eq_const(0))
+        self.zero = k.eq_const(0)
+        self.cur_vars = tuple(lay.cur_vars) + k.bits
+        self.nxt_vars = tuple(lay.nxt_vars) + k1.bits
+        self.cur_to_nxt = {**lay.cur_to_nxt, **dict(zip(k.bits, k1.bits))}
+        self.nxt_to_cur = {b: a for a, b in self.cur_to_nxt.items()}
+
+    def pre(self, x: Any) -> Any:
+        return self.mgr.and_exists(self.mgr.let(self.cur_to_nxt, x), self.relation, self.nxt_vars)
+
+    def post(self, x: Any) -> Any:
+        return self.mgr.let(self.nxt_to_cur, self.mgr.and_exists(x, self.relation, self.cur_vars))
+
+    def cube(self, state: CState) -> Any:
+        return self.p.layout.cube(state[0]) & self.k.eq_const(state[1])
+
+    def pick(self, u: Any) -> CState:
+        a = self.mgr.pick(u, self.cur_vars)
+        value = 0
+        for b in self.k.bits:
+            value = (value << 1) | int(bool(a[b]))
+        return self.p.layout.decode(a), value
+
+    def s_states(self, u: Any) -> Any:
+        """Return the π-states of ``u`` at k = 0, as product states."""
+        return self.mgr.exist(self.k.bits, u & self.p.pi & self.zero)
+
+    def fair(self, warm: Any = None) -> Any:
+        """Return W(τ), iterating from ``warm`` (a larger threshold's W) when given."""
+        start = self.domain if warm is None else warm & self.domain
+        return fair_states(self, start, [self.p.accepting])
+
+
+class CounterSearch:
+    """The counter graphs per threshold (kept: the lexicographic witness revisits τ*), for ``least_integer_threshold``."""
+
+    def __init__(self, p: Product, region: Any):
+        self.product, self.mgr, self.region = p, p.mgr, region
+        self.graphs: dict[int, CounterGraph] = {}
+
+    def graph(self, tau: int) -> CounterGraph:
+        g = self.graphs.get(tau)
+        if g is None:
+            g = self.graphs[tau] = CounterGraph(self.product, tau, self.region)
+        return g
+
+
+def _path(g: CounterGraph, start: CState, targets: Any, region: Any) -> list[CState]:
+    """Return a fewest-step path of ``g`` inside ``region`` from ``start`` into ``targets``."""
+    mgr = g.mgr
+    rings = [g.cube(start)]
+    seen = rings[0]
+    while rings[-1] & targets == mgr.false:
+        mgr.counters.fixpoint_iterations += 1
+        ring = g.post(rings[-1]) & region & ~seen
+        if ring == mgr.false:
+            raise RuntimeError("internal error: a counter-graph target is not reachable")
+        rings.append(ring)
+        seen |= ring
+    path = [g.pick(rings[-1] & targets)]
+    for j in range(len(rings) - 2, -1, -1):
+        path.append(g.pick(rings[j] & g.pre(g.cube(path[-1]))))
+    return path[::-1]
+
+
+def lasso_in(g: CounterGraph, region: Any, start: CState) -> tuple[list[CState], list[CState]]:
+    """Return (lead, cycle): a path from ``start`` to ``cycle[0]`` (that state left out) and a cycle through F.
+
+    ``region`` must hold ``start`` and give each of its states a path inside it visiting F
+    infinitely often (W(τ) does). The cycle's first state is accepting; its closing edge back to
+    it is left out. When the F-state reached is not on a cycle inside the region, the region
+    shrinks to what its successors reach (a fair path of theirs stays there) and the search goes on.
+    """
+    mgr, acc = g.mgr, g.p.accepting
+    lead: list[CState] = [start]
+    while True:
+        lead += _path(g, lead[-1], region & acc, region)[1:]
+        u = lead[-1]
+        u_cube = g.cube(u)
+        rings = [g.post(u_cube) & region]
+        seen = rings[0]
+        while seen & u_cube == mgr.false and rings[-1] != mgr.false:
+            mgr.counters.fixpoint_iterations += 1
+            ring = g.post(rings[-1]) & region & ~seen
+            rings.append(ring)
+            seen |= ring
+        if seen & u_cube != mgr.false:
+            k = next(i for i, r in enumerate(rings) if r & u_cube != mgr.false)
+            back = [u]
+            for j in range(k - 1, -1, -1):
+                back.append(g.pick(rings[j] & g.pre(g.cube(back[-1]))))
+            return lead[:-1], [u] + back[:0:-1]
+        region = seen  # u lies on no cycle of the region: a fair cycle lies ahead of its successors
+        lead.append(g.pick(rings[0]))
+
+
+def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardSearch, upper: int,
+         lap: Callable[[str], None]) -> tuple[list[State], list[State], tuple[int | None, int | None]]:
+    """Return (prefix, suffix, (C, C′) the thresholds found) of an optimal run by the counter procedure."""
+    mgr = p.mgr
+    search = CounterSearch(p, fair)
+
+    def suffix_holds(g: CounterGraph, warm: Any) -> Any:
+        w = g.fair(warm)
+        return w if reach.meet(g.s_states(w)) != mgr.false else None
+
+    def project(states: list[CState]) -> list[State]:
+        return [v for v, _ in states]
+
+    if cost == "suffix":
+        tau, g, w = least_integer_threshold(search, suffix_holds, lower=0, upper=upper)
+        lap("threshold")
+        # the cycle near the first state of W(τ) the run reaches, then the fewest steps to it
+        lead, cycle = lasso_in(g, w, (nearest_state(p, reach, g.s_states(w)), 0))
+        states = project(cycle)
+        path = ring_path(p, reach, _union(mgr, [p.layout.cube(v) for v in states]))
+        i = states.index(path[-1])
+        return path[:-1], states[i:] + states[:i], (tau, None)
+    if cost == "run":
+        def run_holds(g: CounterGraph, warm: Any) -> Any:
+            w = g.fair(None if warm is None else warm[0])
+            hit = first.meet(g.s_states(w))
+            return (w, hit) if hit != mgr.false else None
+
+        b, g, (w, hit) = least_integer_threshold(search, run_holds, lower=0, upper=upper)
+        lap("threshold")
+        s1 = nearest_state(p, first, hit)
+        lead, cycle = lasso_in(g, w, (s1, 0))
+        return ring_path(p, first, p.layout.cube(s1))[:-1] + project(lead), project(cycle), (None, b)
+    tau, g_star, w_star = least_integer_threshold(search, suffix_holds, lower=0, upper=upper)
+
+    def lex_holds(g: CounterGraph, warm: Any) -> Any:
+        # rings of the counter graph of b back from the π-states of W(τ*) at k = 0 (k = 0 in both)
+        rings = backward_rings(g, w_star & p.pi & g.zero, g.domain)
+        hit = first.meet(g.s_states(_union(mgr, rings)))
+        return (rings, hit) if hit != mgr.false else None
+
+    b, g_b, (rings, hit) = least_integer_threshold(search, lex_holds, lower=tau, upper=upper)
+    lap("threshold")
+    s1 = nearest_state(p, first, hit)
+    state: CState = (s1, 0)
+    k = next(i for i, r in enumerate(rings) if r & g_b.cube(state) != mgr.false)
+    lead_b = [state]
+    for j in range(k - 1, -1, -1):
+        lead_b.append(g_b.pick(rings[j] & g_b.post(g_b.cube(lead_b[-1]))))
+    lead, cycle = lasso_in(g_star, w_star, (lead_b[-1][0], 0))
+    prefix = ring_path(p, first, p.layout.cube(s1))[:-1] + project(lead_b[:-1]) + project(lead)
+    return prefix, project(cycle), (tau, b)
+
+
+def _union(mgr: Any, sets: list[Any]) -> Any:
+    r = mgr.false
+    for u in sets:
+        r |= u
+    return r
+
