@@ -17,6 +17,16 @@ table's source bits double the variables the irregular lengths already make expe
 loses where the optimum is large (far lots: each probe walks ~τ rings, and the integer search
 probes ~2 log τ times where the table probes its few arrival costs).
 
+Each probe looks near the initial states first: W(τ) inside the *ball* of the states the initial
+ones reach in 16, then 64, then 256 steps (the reachability search the probes share, grown that
+far), and only then among all fair states. A fair cycle inside a ball is one of the whole graph,
+so the answer stays exact; a ball is a small BDD (a diamond of a grid), so where the optimum's
+cycles are common the probe that holds costs a fraction of the global fixpoint (measured 0.2 s
+against 6.5 s on a 512×512 aperiodic grid, mission D at its optimum), and a probe that fails
+pays its balls and then the global fixpoint. Thresholds grow by a quarter (at least 1) instead
+of doubling: a failing probe is cheap (few states survive a threshold below the optimum), a
+holding one is not, and a holding probe far above the optimum is the dearest of all.
+
 The witness comes from the counter graph itself (``lasso_in``): a fewest-step path from a start
 to the nearest F-state of W(τ), then back to it inside W(τ) — onion rings, no segment expansion.
 The cost modes use it as the pair-table search does (``solve``):
@@ -29,7 +39,7 @@ The cost modes use it as the pair-table search does (``solve``):
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from .bitvec import bits_for
 from .fixpoints import ForwardSearch, backward_rings, fair_states
@@ -37,7 +47,10 @@ from .product import Product
 from .threshold import least_integer_threshold
 from .witness import State, nearest_state, ring_path
 
-__all__ = ["CounterGraph", "CounterSearch", "lasso_in", "plan"]
+__all__ = ["CounterGraph", "CounterSearch", "lasso_in", "plan", "RADII"]
+
+#: the balls' radii in steps (module docstring), then every fair state
+RADII = (16, 64, 256)
 
 #: a counter-graph state: the product state and the counter's value
 CState = tuple[State, int]
@@ -46,7 +59,7 @@ CState = tuple[State, int]
 class CounterGraph:
     """The counter graph of threshold ``tau`` (module docstring): ``pre``, ``post``, its states' cubes."""
 
-    def __init__(self, p: Product, tau: int, region: Any):
+    def __init__(self, p: Product, tau: int):
         self.p, self.mgr, self.tau = p, p.mgr, tau
         lay, mgr = p.layout, p.mgr
         self.k, self.k1 = k, k1 = lay.counter(bits_for(tau + 1))
@@ -57,9 +70,10 @@ class CounterGraph:
             if w <= tau:
                 rel |= r & k.le_const(tau - w) & (reset | (~pi_next & k1.eq_plus(k, w)))
         self.relation = rel
-        #: the counter states a run can be in: inside ``region``, k ≤ τ, and k = 0 at π-states
-        self.domain = region & k.le_const(tau) & (~p.pi | k.eq_const(0))
         self.zero = k.eq_const(0)
+        self._bounds = k.le_const(tau) & (~p.pi | self.zero)
+        #: the domain per stage of ``CounterSearch.staged`` (a stage's region is the same for every τ)
+        self.domains: dict[int, Any] = {}
         self.cur_vars = tuple(lay.cur_vars) + k.bits
         self.nxt_vars = tuple(lay.nxt_vars) + k1.bits
         self.cur_to_nxt = {**lay.cur_to_nxt, **dict(zip(k.bits, k1.bits))}
@@ -85,24 +99,77 @@ class CounterGraph:
         """Return the π-states of ``u`` at k = 0, as product states."""
         return self.mgr.exist(self.k.bits, u & self.p.pi & self.zero)
 
-    def fair(self, warm: Any = None) -> Any:
-        """Return W(τ), iterating from ``warm`` (a larger threshold's W) when given."""
-        start = self.domain if warm is None else warm & self.domain
-        return fair_states(self, start, [self.p.accepting])
+    def domain(self, region: Any) -> Any:
+        """Return the counter states of ``region`` that a path from a π-state at k = 0 reaches inside it.
+
+        Every run the procedure asks about starts so (a first π-visit, or a segment's start), and
+        the forward closure takes at most τ + 1 images (each step off π raises k). It leaves out
+        the codes whose k no path gives their state: the fixpoints over it ran 1.6–2.6× faster
+        (512×512 aperiodic grid, mission D, τ = 3 and 4).
+        """
+        mgr = self.mgr
+        bounded = region & self._bounds
+        reached = ring = bounded & self.p.pi & self.zero
+        while ring != mgr.false:
+            mgr.counters.fixpoint_iterations += 1
+            ring = self.post(ring) & bounded & ~reached
+            reached |= ring
+        return reached
+
+    def fair(self, domain: Any, warm: Any = None) -> Any:
+        """Return W(τ) inside ``domain``, iterating from ``warm`` (a larger threshold's W there) when given."""
+        return fair_states(self, domain if warm is None else warm & domain, [self.p.accepting])
+
+
+#: a probe's question: (graph, its domain over a stage's region, warm start or None) -> its data (first item: the W found) or None
+StagePredicate = Callable[[CounterGraph, Any, Any], Any]
 
 
 class CounterSearch:
     """The counter graphs per threshold (kept: the lexicographic witness revisits τ*), for ``least_integer_threshold``."""
 
-    def __init__(self, p: Product, region: Any):
-        self.product, self.mgr, self.region = p, p.mgr, region
+    def __init__(self, p: Product, fair: Any, reach: ForwardSearch):
+        self.product, self.mgr, self.fair, self.reach = p, p.mgr, fair, reach
         self.graphs: dict[int, CounterGraph] = {}
+        #: the balls of RADII built so far (fair states only), and the rings they hold
+        self.balls: list[Any] = []
+        self.ball_rings: list[Any] = []
 
     def graph(self, tau: int) -> CounterGraph:
         g = self.graphs.get(tau)
         if g is None:
-            g = self.graphs[tau] = CounterGraph(self.product, tau, self.region)
+            g = self.graphs[tau] = CounterGraph(self.product, tau)
         return g
+
+    def staged(self, question: StagePredicate) -> Callable[[CounterGraph, Any], Any]:
+        """Return the predicate that asks ``question`` in each ball, then among all fair states (module docstring).
+
+        Its data is (stage, the question's data); a warm start (a larger threshold's data) is used
+        by the stages up to its own, whose regions hold its W.
+        """
+        def holds(g: CounterGraph, warm: Any) -> Any:
+            for stage, region in enumerate(self._regions()):
+                if g.domains.get(stage) is None:
+                    g.domains[stage] = g.domain(region)
+                data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
+                if data is not None:
+                    return stage, data
+            return None
+        return holds
+
+    def _regions(self) -> Iterator[Any]:
+        for stage, radius in enumerate(RADII):
+            if stage == len(self.balls):
+                self.reach.grow_to(radius)
+                ball = self.balls[-1] if self.balls else self.mgr.false
+                for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
+                    ball |= ring
+                self.ball_rings = self.reach.rings[:radius + 1]
+                self.balls.append(self.fair & ball)
+            yield self.balls[stage]
+            if len(self.reach.rings) <= radius + 1 and self.reach.complete:
+                return  # the ball holds every reachable state: the answer is final
+        yield self.fair
 
 
 def _path(g: CounterGraph, start: CState, targets: Any, region: Any) -> list[CState]:
@@ -158,44 +225,49 @@ def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardS
          lap: Callable[[str], None]) -> tuple[list[State], list[State], tuple[int | None, int | None]]:
     """Return (prefix, suffix, (C, C′) the thresholds found) of an optimal run by the counter procedure."""
     mgr = p.mgr
-    search = CounterSearch(p, fair)
+    search = CounterSearch(p, fair, reach)
 
-    def suffix_holds(g: CounterGraph, warm: Any) -> Any:
-        w = g.fair(warm)
-        return w if reach.meet(g.s_states(w)) != mgr.false else None
+    def least(question: StagePredicate, lower: int) -> tuple[int, CounterGraph, Any]:
+        tau, g, (_, data) = least_integer_threshold(search, search.staged(question), lower=lower, upper=upper,
+                                                    grow=lambda t: t + t // 4)
+        return tau, g, data
+
+    def cycle_reached(g: CounterGraph, domain: Any, warm: Any) -> Any:
+        w = g.fair(domain, warm)
+        return (w,) if reach.meet(g.s_states(w)) != mgr.false else None
 
     def project(states: list[CState]) -> list[State]:
         return [v for v, _ in states]
 
     if cost == "suffix":
-        tau, g, w = least_integer_threshold(search, suffix_holds, lower=0, upper=upper)
+        tau, g, (w,) = least(cycle_reached, 0)
         lap("threshold")
         # the cycle near the first state of W(τ) the run reaches, then the fewest steps to it
-        lead, cycle = lasso_in(g, w, (nearest_state(p, reach, g.s_states(w)), 0))
+        _, cycle = lasso_in(g, w, (nearest_state(p, reach, g.s_states(w)), 0))
         states = project(cycle)
         path = ring_path(p, reach, _union(mgr, [p.layout.cube(v) for v in states]))
         i = states.index(path[-1])
         return path[:-1], states[i:] + states[:i], (tau, None)
     if cost == "run":
-        def run_holds(g: CounterGraph, warm: Any) -> Any:
-            w = g.fair(None if warm is None else warm[0])
+        def first_visit_in(g: CounterGraph, domain: Any, warm: Any) -> Any:
+            w = g.fair(domain, warm)
             hit = first.meet(g.s_states(w))
             return (w, hit) if hit != mgr.false else None
 
-        b, g, (w, hit) = least_integer_threshold(search, run_holds, lower=0, upper=upper)
+        b, g, (w, hit) = least(first_visit_in, 0)
         lap("threshold")
         s1 = nearest_state(p, first, hit)
         lead, cycle = lasso_in(g, w, (s1, 0))
         return ring_path(p, first, p.layout.cube(s1))[:-1] + project(lead), project(cycle), (None, b)
-    tau, g_star, w_star = least_integer_threshold(search, suffix_holds, lower=0, upper=upper)
+    tau, g_star, (w_star,) = least(cycle_reached, 0)
 
-    def lex_holds(g: CounterGraph, warm: Any) -> Any:
+    def leads_into(g: CounterGraph, domain: Any, warm: Any) -> Any:
         # rings of the counter graph of b back from the π-states of W(τ*) at k = 0 (k = 0 in both)
-        rings = backward_rings(g, w_star & p.pi & g.zero, g.domain)
+        rings = backward_rings(g, w_star & p.pi & g.zero, domain)
         hit = first.meet(g.s_states(_union(mgr, rings)))
-        return (rings, hit) if hit != mgr.false else None
+        return (None, rings, hit) if hit != mgr.false else None
 
-    b, g_b, (rings, hit) = least_integer_threshold(search, lex_holds, lower=tau, upper=upper)
+    b, g_b, (_, rings, hit) = least(leads_into, tau)
     lap("threshold")
     s1 = nearest_state(p, first, hit)
     state: CState = (s1, 0)

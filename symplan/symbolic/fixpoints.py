@@ -84,6 +84,12 @@ class ForwardSearch:
         self.rings.append(ring)
         self.frontier = ring & ~self.stop
 
+    def grow_to(self, rings: int) -> Any:
+        """Return the states reached within ``rings`` steps (fewer if the search completes first)."""
+        while len(self.rings) <= rings and not self.complete:
+            self._step()
+        return self.reached
+
     def meet(self, target: Any) -> Any:
         """Return the reached states inside ``target`` (empty only when no reachable state is there)."""
         mgr = self.g.mgr

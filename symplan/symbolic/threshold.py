@@ -70,13 +70,14 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
     return table.costs[hi], g_hi, data_hi
 
 
-def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: int,
-                            upper: int) -> tuple[int, Any, Any]:
+def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: int, upper: int,
+                            grow: Callable[[int], int] = lambda tau: 2 * tau) -> tuple[int, Any, Any]:
     """Return ``(τ, graph, data)`` for the least integer τ in [``lower``, ``upper``] where ``holds`` is not None.
 
-    The ``seg`` and ``counter`` procedures have no table of segment costs to bisect over, so it searches the
-    integers: doubling from the least weight, then bisection. The least τ is a segment cost
-    anyway (feasibility only changes there). Raises ``Infeasible`` beyond ``upper``.
+    The ``seg`` and ``counter`` procedures have no table of segment costs to bisect over, so they
+    search the integers: from the least weight, τ → ``grow(τ)`` (default doubling) until the
+    predicate holds, then bisection. The least τ is a segment cost anyway (feasibility only
+    changes there). Raises ``Infeasible`` beyond ``upper``.
     """
     counters = segments.mgr.counters
     tau = max(lower, min(segments.product.weights, default=1), 1)
@@ -90,7 +91,7 @@ def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: in
         failed = tau
         if tau >= upper:
             raise Infeasible()
-        tau = min(2 * tau, upper)
+        tau = min(max(grow(tau), tau + 1), upper)
     return _bisect(failed, tau, g, data, segments.graph, holds, counters)
 
 
