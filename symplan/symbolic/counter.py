@@ -41,7 +41,7 @@ from __future__ import annotations
 
 from typing import Any, Callable, Iterator
 
-from .bitvec import bits_for
+from .bitvec import Vec, bits_for
 from .fixpoints import ForwardSearch, backward_rings, fair_states
 from .product import Product
 from .threshold import least_integer_threshold
@@ -59,19 +59,18 @@ CState = tuple[State, int]
 class CounterGraph:
     """The counter graph of threshold ``tau`` (module docstring): ``pre``, ``post``, its states' cubes."""
 
-    def __init__(self, p: Product, tau: int):
+    def __init__(self, p: Product, tau: int, parts: CounterParts):
         self.p, self.mgr, self.tau = p, p.mgr, tau
         lay, mgr = p.layout, p.mgr
         self.k, self.k1 = k, k1 = lay.counter(bits_for(tau + 1))
-        pi_next = mgr.let(lay.cur_to_nxt, p.pi)
-        reset = pi_next & k1.eq_const(0)
-        rel = mgr.false
-        for w, r in p.parts.items():
+        # Only an edge into π needs τ in the relation (k + w ≤ τ before the reset); an edge off π
+        # sets k' = k + w whatever τ, and the domain (k ≤ τ), which every image is cut to, bounds it.
+        reset = mgr.false
+        for w, r in parts.into_pi.items():
             if w <= tau:
-                rel |= r & k.le_const(tau - w) & (reset | (~pi_next & k1.eq_plus(k, w)))
-        self.relation = rel
+                reset |= r & k.le_const(tau - w)
+        self.relation = parts.advance(k, k1) | (reset & k1.eq_const(0))
         self.zero = k.eq_const(0)
-        self._bounds = k.le_const(tau) & (~p.pi | self.zero)
         #: the domain per stage of ``CounterSearch.staged`` (a stage's region is the same for every τ)
         self.domains: dict[int, Any] = {}
         self.cur_vars = tuple(lay.cur_vars) + k.bits
@@ -99,26 +98,70 @@ class CounterGraph:
         """Return the π-states of ``u`` at k = 0, as product states."""
         return self.mgr.exist(self.k.bits, u & self.p.pi & self.zero)
 
-    def domain(self, region: Any) -> Any:
-        """Return the counter states of ``region`` that a path from a π-state at k = 0 reaches inside it.
-
-        Every run the procedure asks about starts so (a first π-visit, or a segment's start), and
-        the forward closure takes at most τ + 1 images (each step off π raises k). It leaves out
-        the codes whose k no path gives their state: the fixpoints over it ran 1.6–2.6× faster
-        (512×512 aperiodic grid, mission D, τ = 3 and 4).
-        """
-        mgr = self.mgr
-        bounded = region & self._bounds
-        reached = ring = bounded & self.p.pi & self.zero
-        while ring != mgr.false:
-            mgr.counters.fixpoint_iterations += 1
-            ring = self.post(ring) & bounded & ~reached
-            reached |= ring
-        return reached
+    def domain(self, layers: list[Any]) -> Any:
+        """Return the counter states {(v, c) : v ∈ layers[c], c ≤ τ} (``ExactCosts``' layers, π-states at 0)."""
+        k = self.k
+        u = layers[0] & self.zero
+        for c in range(1, self.tau + 1):
+            if layers[c] != self.mgr.false:
+                u |= layers[c] & k.eq_const(c)
+        return u
 
     def fair(self, domain: Any, warm: Any = None) -> Any:
         """Return W(τ) inside ``domain``, iterating from ``warm`` (a larger threshold's W there) when given."""
         return fair_states(self, domain if warm is None else warm & domain, [self.p.accepting])
+
+
+class CounterParts:
+    """The parts of the counter graphs that do not depend on τ, built once (per counter width)."""
+
+    def __init__(self, p: Product):
+        self.p = p
+        pi_next = p.mgr.let(p.layout.cur_to_nxt, p.pi)
+        #: per weight, the edges into π (reset k) and the others (advance k by the weight)
+        self.into_pi = {w: r & pi_next for w, r in p.parts.items()}
+        self.off_pi = {w: r & ~pi_next for w, r in p.parts.items()}
+        self._advance: dict[int, Any] = {}
+
+    def advance(self, k: Vec, k1: Vec) -> Any:
+        """Return ∪_w (edges of weight w off π) ∧ k' = k + w, over counters as wide as ``k``."""
+        u = self._advance.get(k.width)
+        if u is None:
+            u = self.p.mgr.false
+            for w, r in self.off_pi.items():
+                u |= r & k1.eq_plus(k, w)
+            self._advance[k.width] = u
+        return u
+
+
+class ExactCosts:
+    """The states of ``region`` that a path from a π-state reaches, off π after its start, at cost exactly c.
+
+    Layer 0 is the π-states; layer c the union over weights w of layer c − w's successors by
+    weight w, off π. They are the counter states a run can be in — every run the procedure asks
+    about starts at a π-state with k = 0 (a first π-visit, a segment's start) — and they do not
+    depend on τ, so the probes share them, each adding only the layers up to its own τ. The
+    fixpoints over them instead of every code with k ≤ τ ran 1.6–2.6× faster (512×512
+    aperiodic grid, mission D, τ = 3 and 4); each layer images product sets without counter
+    bits, one image per weight.
+    """
+
+    def __init__(self, p: Product, region: Any):
+        self.p, self.region = p, region
+        self.layers = [region & p.pi]
+
+    def upto(self, tau: int) -> list[Any]:
+        """Return the layers 0..τ."""
+        p, mgr = self.p, self.p.mgr
+        while len(self.layers) <= tau:
+            c = len(self.layers)
+            mgr.counters.fixpoint_iterations += 1
+            u = mgr.false
+            for w, r in p.parts.items():
+                if w <= c and self.layers[c - w] != mgr.false:
+                    u |= p.post(self.layers[c - w], r)
+            self.layers.append(u & self.region & ~p.pi)
+        return self.layers[:tau + 1]
 
 
 #: a probe's question: (graph, its domain over a stage's region, warm start or None) -> its data (first item: the W found) or None
@@ -131,14 +174,17 @@ class CounterSearch:
     def __init__(self, p: Product, fair: Any, reach: ForwardSearch):
         self.product, self.mgr, self.fair, self.reach = p, p.mgr, fair, reach
         self.graphs: dict[int, CounterGraph] = {}
+        self.parts = CounterParts(p)
         #: the balls of RADII built so far (fair states only), and the rings they hold
         self.balls: list[Any] = []
+        #: per stage (the balls, then every fair state), its exact-cost layers
+        self.costs: list[ExactCosts] = []
         self.ball_rings: list[Any] = []
 
     def graph(self, tau: int) -> CounterGraph:
         g = self.graphs.get(tau)
         if g is None:
-            g = self.graphs[tau] = CounterGraph(self.product, tau)
+            g = self.graphs[tau] = CounterGraph(self.product, tau, self.parts)
         return g
 
     def staged(self, question: StagePredicate) -> Callable[[CounterGraph, Any], Any]:
@@ -149,8 +195,10 @@ class CounterSearch:
         """
         def holds(g: CounterGraph, warm: Any) -> Any:
             for stage, region in enumerate(self._regions()):
+                if stage == len(self.costs):
+                    self.costs.append(ExactCosts(self.product, region))
                 if g.domains.get(stage) is None:
-                    g.domains[stage] = g.domain(region)
+                    g.domains[stage] = g.domain(self.costs[stage].upto(g.tau))
                 data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
                 if data is not None:
                     return stage, data
