@@ -74,11 +74,7 @@ class PairTable:
         self.search = SegmentLayers(product, region, forward=True)
         self.flag = self.search.flag
         self.accepting = product.accepting
-        same = bdd.true
-        for a, b in zip(lay.src_vars, lay.cur_vars):
-            same &= bdd.var(a).equiv(bdd.var(b))
-        start = s if sources is None else s & sources
-        self.seeds = self.search.flag_seeds(start & same)
+        self.seeds = self.search.flag_seeds(_diagonal(bdd, lay, s if sources is None else s & sources))
         #: cost -> items first settled at that cost (for backtracking segments).
         self.layers: dict[int, Any] = {}
         #: ascending costs at which some S-state is first reached from some source.
@@ -142,6 +138,26 @@ class PairTable:
         self.mgr.observe(self.settled)
         if self.cumulative:
             self.mgr.observe(self.cumulative[-1])
+
+
+def _diagonal(bdd: Any, lay: Any, states: Any) -> Any:
+    """Return {(src, cur) : src = cur ∈ states}, the seeds of the pair search.
+
+    With the source bits beside their state bits the identity over every state is a chain of
+    3 nodes per bit, conjoined once. With the source bits at the bottom it is exponential
+    (196,605 nodes at 16 bits, 786,429 at 18), so each bit's equality is conjoined to the states
+    themselves instead: 2.9× less CPU at 16 bits, 1.7× at 18 (uniform random systems of 10⁴
+    and 6·10⁴ states, mission A); with interleaved bits that order is the slower one (16×).
+    """
+    equal = [bdd.var(a).equiv(bdd.var(b)) for a, b in zip(lay.src_vars, lay.cur_vars)]
+    if lay.sources == "bottom":
+        for e in equal:
+            states &= e
+        return states
+    same = bdd.true
+    for e in equal:
+        same &= e
+    return states & same
 
 
 class BoundedGraph:
