@@ -3,8 +3,8 @@
 360 instances: 240 random Büchi automata and 120 random LTL formulas (translated), each in all
 three cost modes. Every symbolic lasso is checked by ``symplan.verify`` (the formula by lasso
 semantics, or the automaton's acceptance) and by the oracle's independent recomputation. The
-``cudd`` backend runs every instance, ``autoref`` every fifth, and the ``seg`` decision procedure
-(instead of ``pairs``) every fourth; ``engine="auto"``'s choice every instance. A failure message
+``cudd`` backend runs every instance, ``autoref`` every fifth, the ``seg`` decision procedure
+(instead of ``pairs``) every fourth and the ``counter`` one every second; ``engine="auto"``'s choice every instance. A failure message
 names the seed.
 """
 

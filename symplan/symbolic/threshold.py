@@ -81,7 +81,7 @@ def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: in
     """
     counters = segments.mgr.counters
     tau = max(lower, min(segments.product.weights, default=1), 1)
-    failed = lower - 1
+    failed = tau - 1  # below the least weight no segment exists; below ``lower`` nothing is asked
     while True:
         counters.probes += 1
         g = segments.graph(tau)

@@ -1,0 +1,130 @@
+"""The ``counter`` decision procedure (a cost counter reset at π) against brute force and the explicit engine.
+
+Its probes look in balls of 16, 64 and 256 steps around the initial states before the whole
+graph, so besides seeded random systems and aperiodic grids these cases put the optimum where
+no ball reaches, and a worse cycle inside the balls.
+"""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from symplan.errors import Infeasible
+from symplan.explicit import solve as explicit_solve
+from symplan.ltl.translate import translate
+from symplan.symbolic import solve
+from symplan.symbolic.counter import RADII
+from symplan.symbolic.grid_encoding import grid_encoding
+from symplan.systems.grid import explicit_system, grid_spec
+from symplan.verify import check, specification
+from symplan.workloads.grid_missions import mission
+from tests.explicit.test_hand_checked import gf_all
+from tests.oracle import brute_force_costs, check_lasso
+from tests.symbolic.random_instances import PIS, random_buchi, random_system
+from tests.symbolic.test_reach_on_demand import UPLOAD, chain, system
+
+MODES = ("suffix", "run", "lex")
+KEY = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lambda l: (l.cost, l.cost_run)}
+
+
+def _or_none(f, *args, **kw):
+    try:
+        return f(*args, **kw)
+    except Infeasible:
+        return None
+
+
+@pytest.mark.parametrize("block", range(4))
+def test_counter_matches_brute_force_and_explicit_on_random_systems(block):
+    checked = 0
+    for seed in range(1000 + 40 * block, 1040 + 40 * block):
+        rng = random.Random(seed)
+        ts, automaton, pi = random_system(rng, max_out=4), random_buchi(rng), rng.choice(PIS)
+        brute = brute_force_costs(ts, automaton, pi, 5)
+        for mode in MODES:
+            ref = _or_none(explicit_solve, ts, automaton, pi, mode)
+            got = _or_none(solve, ts, automaton, pi, mode, method="counter")
+            assert (got is None) == (ref is None), (seed, mode)
+            if got is None:
+                continue
+            assert KEY[mode](got) == KEY[mode](ref), (seed, mode)
+            if brute[mode] is not None:
+                assert KEY[mode](got)[-1] <= brute[mode], (seed, mode)
+            check_lasso(ts, automaton, pi, got)
+            checked += 1
+    assert checked > 20
+
+
+@pytest.mark.parametrize("name", ["A", "D"])
+@pytest.mark.parametrize("n, seed, length_period", [(8, 3, None), (12, 4, None), (16, 5, None), (8, 6, 4)])
+def test_counter_plans_aperiodic_grids_like_the_explicit_engine(name, n, seed, length_period):
+    m = mission(name)
+    spec = grid_spec(n, seed=seed, length_period=length_period)
+    explicit = explicit_system(spec)
+    automaton = translate(specification(m.formula, m.pi))
+    for mode in MODES:
+        got = solve(grid_encoding(spec), automaton, m.pi, mode, method="counter")
+        ref = explicit_solve(explicit, automaton, m.pi, mode)
+        assert KEY[mode](got) == KEY[mode](ref), (name, n, seed, mode)
+        assert not check(explicit, m.formula, m.pi, got)
+
+
+def test_far_lots_grid_the_optimum_grows_with_the_grid():
+    # one gather and one upload lot at opposite corners: the optimum crosses the grid twice
+    from dataclasses import replace
+
+    n = 8
+    spec = replace(grid_spec(n, seed=0), period=n, pattern=((0, 0, 3, "gather"), (n - 1, n - 1, 0, "upload")))
+    m = mission("A")
+    automaton = translate(specification(m.formula, m.pi))
+    for mode in MODES:
+        got = solve(grid_encoding(spec), automaton, m.pi, mode, method="counter")
+        ref = explicit_solve(explicit_system(spec), automaton, m.pi, mode)
+        assert KEY[mode](got) == KEY[mode](ref) and got.cost > 2 * n, mode
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_optimum_beyond_every_ball_beats_a_worse_cycle_inside_them(mode):
+    # an upload cycle of cost 6 at the start; past a chain longer than the largest ball, one of cost 2
+    far = RADII[-1] + 20
+    states, edges = chain(far)
+    states |= {"n": ("upload",), "m": (), "f": ("upload",), "g": ()}
+    edges += [("c0", "n", 1), ("n", "m", 3), ("m", "n", 3), ("c%d" % (far - 1), "f", 1), ("f", "g", 1),
+              ("g", "f", 1)]
+    ts = system(states, edges, "c0")
+    automaton = gf_all("upload")
+    got = solve(ts, automaton, UPLOAD, mode, method="counter")
+    ref = explicit_solve(ts, automaton, UPLOAD, mode)
+    assert (got.cost, got.cost_run) == (ref.cost, ref.cost_run) == (2, 2)
+    assert {ts.names[q] for q in got.suffix} == {"f", "g"}
+    check_lasso(ts, automaton, UPLOAD, got)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_cycle_inside_the_first_ball_is_the_answer_when_it_is_optimal(mode):
+    # a cost-1 loop next to the start; a chain longer than the largest ball lies beyond it
+    far = RADII[-1] + 5
+    states, edges = chain(far)
+    states |= {"n": ("upload",)}
+    edges += [("c0", "n", 1), ("n", "n", 1), ("n", "c1", 1)]
+    ts = system(states, edges, "c0")
+    automaton = gf_all("upload")
+    got = solve(ts, automaton, UPLOAD, mode, method="counter")
+    assert (got.cost, got.cost_run) == (1, 1)
+    assert {ts.names[q] for q in got.suffix} == {"n"}
+    # the first probe holds in the first ball: nothing walks the chain
+    assert got.stats["image_ops"] < RADII[0] * 4
+    check_lasso(ts, automaton, UPLOAD, got)
+
+
+def test_lex_needs_a_larger_prefix_bound_than_the_cycle():
+    # the only upload cycle costs 2, but the first upload visit (the start) reaches it by a gap of 5
+    ts = system({"s": ("upload",), "a": (), "c": ("upload",), "d": ()},
+                [("s", "a", 4), ("a", "c", 1), ("c", "d", 1), ("d", "c", 1)], "s")
+    automaton = gf_all("upload")
+    for mode, want in (("suffix", (2,)), ("run", (5,)), ("lex", (2, 5))):
+        got = solve(ts, automaton, UPLOAD, mode, method="counter")
+        assert KEY[mode](got) == KEY[mode](explicit_solve(ts, automaton, UPLOAD, mode)) == want, mode
+        check_lasso(ts, automaton, UPLOAD, got)
