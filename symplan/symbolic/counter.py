@@ -47,10 +47,38 @@ from .product import Product
 from .threshold import least_integer_threshold
 from .witness import State, nearest_state, ring_path
 
-__all__ = ["CounterGraph", "CounterSearch", "lasso_in", "plan", "RADII"]
+__all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "prefers_counter", "RADII",
+           "HANDOVER_PROBES", "IRREGULAR"]
 
 #: the balls' radii in steps (module docstring), then every fair state
 RADII = (16, 64, 256)
+
+#: the rule's threshold on relation nodes per squared state bit (``prefers_counter``)
+IRREGULAR = 10
+#: failing probes after which the rule's counter search hands over to the pair table
+HANDOVER_PROBES = 16
+
+
+def prefers_counter(relation_nodes: int, state_bits: int) -> bool:
+    """Tell whether the default rule runs the counter procedure: the relation is irregular.
+
+    Relation nodes per squared state bit separate the measured families cleanly: 2.4–4.3 on
+    road grids whose lengths repeat and on far lots (the pair table's source bits share the
+    arithmetic structure; the pair table was 2–5× faster there), 18–102 on aperiodic grids and
+    65–316 on unstructured systems (the counter was 1.1–4× faster). The counter's cost grows
+    with the optimum, so the rule's search hands over to the pair table (``Handover``) after
+    ``HANDOVER_PROBES`` failing probes (thresholds past ~40 least weights).
+    """
+    return relation_nodes >= IRREGULAR * state_bits * state_bits
+
+
+class Handover(Exception):
+    """The rule's counter search gives up: the pair table should search from ``lower`` (every τ below fails)."""
+
+    def __init__(self, lower: int):
+        super().__init__(lower)
+        self.lower = lower
+
 
 #: a counter-graph state: the product state and the counter's value
 CState = tuple[State, int]
@@ -164,12 +192,13 @@ class ExactCosts:
         return self.layers[:tau + 1]
 
 
-#: a probe's question: (graph, its domain over a stage's region, warm start or None) -> its data (first item: the W found) or None
+#: a probe's question: (graph, its domain over a stage's region, warm start or None) -> its data
+#: (first item: the W found) or None
 StagePredicate = Callable[[CounterGraph, Any, Any], Any]
 
 
 class CounterSearch:
-    """The counter graphs per threshold (kept: the lexicographic witness revisits τ*), for ``least_integer_threshold``."""
+    """The counter graphs per threshold, for ``least_integer_threshold`` (kept: the lex witness revisits τ*)."""
 
     def __init__(self, p: Product, fair: Any, reach: ForwardSearch):
         self.product, self.mgr, self.fair, self.reach = p, p.mgr, fair, reach
@@ -270,14 +299,29 @@ def lasso_in(g: CounterGraph, region: Any, start: CState) -> tuple[list[CState],
 
 
 def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardSearch, upper: int,
-         lap: Callable[[str], None]) -> tuple[list[State], list[State], tuple[int | None, int | None]]:
-    """Return (prefix, suffix, (C, C′) the thresholds found) of an optimal run by the counter procedure."""
+         lap: Callable[[str], None], handover: bool = False) -> tuple[list[State], list[State],
+                                                                      tuple[int | None, int | None]]:
+    """Return (prefix, suffix, (C, C′) the thresholds found) of an optimal run by the counter procedure.
+
+    With ``handover`` (the default rule's run), raise ``Handover`` after ``HANDOVER_PROBES``
+    failing probes of one search.
+    """
     mgr = p.mgr
     search = CounterSearch(p, fair, reach)
+    known: list[int | None] = [None]  # τ* once the lexicographic search has it
 
     def least(question: StagePredicate, lower: int) -> tuple[int, CounterGraph, Any]:
+        failures = [0]
+
+        def grow(t: int) -> int:
+            failures[0] += 1
+            if handover and failures[0] >= HANDOVER_PROBES:
+                # the pair table's first search (C, or C′ for run) may start past every failure
+                raise Handover(t + 1 if known[0] is None else known[0])
+            return t + t // 4
+
         tau, g, (_, data) = least_integer_threshold(search, search.staged(question), lower=lower, upper=upper,
-                                                    grow=lambda t: t + t // 4)
+                                                    grow=grow)
         return tau, g, data
 
     def cycle_reached(g: CounterGraph, domain: Any, warm: Any) -> Any:
@@ -308,6 +352,7 @@ def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardS
         lead, cycle = lasso_in(g, w, (s1, 0))
         return ring_path(p, first, p.layout.cube(s1))[:-1] + project(lead), project(cycle), (None, b)
     tau, g_star, (w_star,) = least(cycle_reached, 0)
+    known[0] = tau  # τ* is exact: a hand-over now starts the pair table's search for C there
 
     def leads_into(g: CounterGraph, domain: Any, warm: Any) -> Any:
         # rings of the counter graph of b back from the π-states of W(τ*) at k = 0 (k = 0 in both)

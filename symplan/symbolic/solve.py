@@ -31,6 +31,7 @@ from ..errors import Infeasible, ModelError
 from ..ltl.syntax import Formula
 from ..result import MAX_GAP_MODES, Lasso
 from ..systems.ts import WeightedTS
+from .counter import Handover, prefers_counter
 from .counter import plan as counter_plan
 from .encoding import ExplicitEncoding, SystemEncoding
 from .fixpoints import ForwardSearch, backward_rings, fair_segment_states, fair_states
@@ -48,7 +49,7 @@ METHODS = ("pairs", "seg", "counter")
 
 
 def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
-          backend: str | None = None, reordering: bool | None = None, method: str = "pairs",
+          backend: str | None = None, reordering: bool | None = None, method: str | None = None,
           max_memory: int | None = None, count_reachable: bool = False) -> Lasso:
     """Return an optimal run of ``system`` accepted by ``automaton`` for cost mode ``cost``.
 
@@ -64,9 +65,13 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
     cost : ``suffix`` (C), ``run`` (C′) or ``lex`` (C′ among the C-optimal runs).
     backend : ``"cudd"`` or ``"autoref"``; default ``dd.cudd`` when it imports.
     reordering : dynamic variable reordering (default off; reported in ``stats``).
-    method : the decision procedure: ``"pairs"`` (one multi-source segment table,
-        bisection over its costs; fastest) or ``"seg"`` (a bounded backward search per fixpoint
-        step, no source bits; least memory).
+    method : the decision procedure: ``"pairs"`` (one multi-source segment table, bisection
+        over its costs), ``"seg"`` (a bounded backward search per fixpoint step, no source bits;
+        least memory) or ``"counter"`` (the cost since the last π-visit as counter bits, one
+        Büchi fixpoint per probe; no segments). Default: the rule of ``counter.prefers_counter``
+        — ``counter`` when the relation is irregular (relation nodes ≥ 10 × state bits²:
+        aperiodic grids, unstructured systems), handing over to ``pairs`` after 16 failing
+        probes; ``pairs`` otherwise (structured encodings, large optima).
     max_memory : CUDD's memory ceiling in bytes (default 2 GiB); beyond it ``ResourceLimit``.
     count_reachable : also compute the whole reachable product and report its size in
         ``Lasso.reachable_states`` (else ``None``: the plan never needs that set, and on large
@@ -78,7 +83,7 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
         raise ModelError("the symbolic engine does not plan cost average; use the explicit engine")
     if cost not in MAX_GAP_MODES:
         raise ValueError(f"unknown cost mode {cost!r}; choose one of {', '.join(MAX_GAP_MODES)}")
-    if method not in METHODS:
+    if method is not None and method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     if isinstance(system, WeightedTS):
         encoding: SystemEncoding = ExplicitEncoding(system)
@@ -98,14 +103,18 @@ class _Solver:
 
     table: PairTable | None
 
-    def __init__(self, encoding: SystemEncoding, automaton: Buchi, pi: Formula, cost: str, method: str,
+    def __init__(self, encoding: SystemEncoding, automaton: Buchi, pi: Formula, cost: str, method: str | None,
                  backend: str | None, reordering: bool | None, max_memory: int | None) -> None:
-        self.encoding, self.automaton, self.cost, self.method = encoding, automaton, cost, method
+        self.encoding, self.automaton, self.cost = encoding, automaton, cost
         self.clock = time.perf_counter()
         self.mgr = Manager(backend, reordering, max_memory, size_hint=encoding.num_states * automaton.num_states)
         self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states, bit_order=encoding.bit_order,
                              sources=encoding.source_placement)
         self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
+        #: the procedure, and how it was chosen: ``given``, or by the default rule (``rule``)
+        self.method_rule = "given" if method is not None else "rule"
+        self.method = method if method is not None else (
+            "counter" if prefers_counter(self.p.relation_nodes, self.layout.state_bits) else "pairs")
         self._lap("encode")
 
     def _lap(self, phase: str) -> None:
@@ -133,12 +142,17 @@ class _Solver:
         self._lap("reach")
         s = self.s = p.pi & fair
         self.fair = fair
+        lower = 0  # every threshold below is known to fail
         if self.method == "counter":  # no segments: a cost counter reset at π (counter.py)
             self.table = None
             first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
-            prefix, suffix, want = counter_plan(p, self.cost, fair, reach, first, self._upper(), self._lap)
-            self._lap("witness")
-            return self._finish(prefix, suffix, want, None, count_reachable)
+            try:
+                prefix, suffix, want = counter_plan(p, self.cost, fair, reach, first, self._upper(), self._lap,
+                                                    handover=self.method_rule == "rule")
+                self._lap("witness")
+                return self._finish(prefix, suffix, want, None, count_reachable)
+            except Handover as h:  # the rule's counter search met a large optimum
+                self.method, lower = "pairs", h.lower
         if self.method == "pairs":
             self.table = PairTable(p, s, fair)
             search = partial(least_threshold, self.table)
@@ -155,23 +169,23 @@ class _Solver:
             return w if reach.meet(w) != mgr.false else None
 
         if self.cost == "suffix":
-            tau, _, w = search(fair_cycle_exists, lower=0)
+            tau, _, w = search(fair_cycle_exists, lower=lower)
             self._lap("threshold")
             table, (g,) = self._graphs(w, tau)
             prefix, suffix = self._suffix_witness(table, g, w)
-            want: tuple[int | None, int | None] = (tau, None)
+            want = (tau, None)
         elif self.cost == "run":
             def holds(g: Any, warm: Any) -> Any:
                 w = fair_segment_states(g, s if warm is None else warm[0])
                 return (w, hit) if (hit := first.meet(w)) != mgr.false else None
 
-            b, _, (w, hit) = search(holds, lower=0)
+            b, _, (w, hit) = search(holds, lower=lower)
             self._lap("threshold")
             table, (g,) = self._graphs(w, b)
             prefix, suffix = self._compose(table, [pick_state(p, hit & s)], b, g, w)
             want = (None, b)
         else:
-            tau, _, w_star = search(fair_cycle_exists, lower=0)
+            tau, _, w_star = search(fair_cycle_exists, lower=lower)
 
             def reaches(g: Any, warm: Any) -> Any:
                 rings = backward_rings(g, w_star, s)
@@ -280,6 +294,7 @@ class _Solver:
             "backend": mgr.backend,
             "reordering": mgr.reordering,
             "method": self.method,
+            "method_rule": self.method_rule,
             "numbering": getattr(enc, "numbering", None),  # an ExplicitEncoding's state codes
             "sources": lay.sources,
             "bounded_searches": self.segments.searches if self.method == "seg" else 0,

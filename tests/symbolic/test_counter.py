@@ -8,6 +8,7 @@ no ball reaches, and a worse cycle inside the balls.
 from __future__ import annotations
 
 import random
+from typing import Sequence
 
 import pytest
 
@@ -15,7 +16,7 @@ from symplan.errors import Infeasible
 from symplan.explicit import solve as explicit_solve
 from symplan.ltl.translate import translate
 from symplan.symbolic import solve
-from symplan.symbolic.counter import RADII
+from symplan.symbolic.counter import RADII, prefers_counter
 from symplan.symbolic.grid_encoding import grid_encoding
 from symplan.systems.grid import explicit_system, grid_spec
 from symplan.verify import check, specification
@@ -26,7 +27,7 @@ from tests.symbolic.random_instances import PIS, random_buchi, random_system
 from tests.symbolic.test_reach_on_demand import UPLOAD, chain, system
 
 MODES = ("suffix", "run", "lex")
-KEY = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lambda l: (l.cost, l.cost_run)}
+KEY = {"suffix": lambda r: (r.cost,), "run": lambda r: (r.cost_run,), "lex": lambda r: (r.cost, r.cost_run)}
 
 
 def _or_none(f, *args, **kw):
@@ -91,7 +92,7 @@ def test_the_optimum_beyond_every_ball_beats_a_worse_cycle_inside_them(mode):
     far = RADII[-1] + 20
     states, edges = chain(far)
     states |= {"n": ("upload",), "m": (), "f": ("upload",), "g": ()}
-    edges += [("c0", "n", 1), ("n", "m", 3), ("m", "n", 3), ("c%d" % (far - 1), "f", 1), ("f", "g", 1),
+    edges += [("c0", "n", 1), ("n", "m", 3), ("m", "n", 3), (f"c{far - 1}", "f", 1), ("f", "g", 1),
               ("g", "f", 1)]
     ts = system(states, edges, "c0")
     automaton = gf_all("upload")
@@ -128,3 +129,45 @@ def test_lex_needs_a_larger_prefix_bound_than_the_cycle():
         got = solve(ts, automaton, UPLOAD, mode, method="counter")
         assert KEY[mode](got) == KEY[mode](explicit_solve(ts, automaton, UPLOAD, mode)) == want, mode
         check_lasso(ts, automaton, UPLOAD, got)
+
+
+def _irregular_system(seed: int, n: int, weights: Sequence[int]):
+    """A seeded random system over ``n`` states whose weights are drawn from ``weights`` (many distinct ones)."""
+    from fractions import Fraction
+
+    from symplan.systems.ts import WeightedTS
+
+    rng = random.Random(seed)
+    labels = tuple(frozenset({"upload"}) if rng.random() < 0.15 else frozenset() for _ in range(n))
+    edges = [(u, v, Fraction(rng.choice(weights))) for u in range(n) for v in sorted(rng.sample(range(n), 3))]
+    return WeightedTS(tuple(f"q{i}" for i in range(n)), 0, labels, tuple(edges))
+
+
+def test_the_default_rule_picks_by_the_relations_regularity():
+    automaton = gf_all("upload")
+    periodic = grid_spec(64, seed=0)  # road lengths repeat: a small relation
+    aperiodic = grid_spec(64, seed=0, length_period=None)
+    m = mission("A")
+    grid_automaton = translate(specification(m.formula, m.pi))
+    assert solve(grid_encoding(periodic), grid_automaton, m.pi).stats["method"] == "pairs"
+    assert solve(grid_encoding(aperiodic), grid_automaton, m.pi).stats["method"] == "counter"
+    ts = _irregular_system(7, 200, range(1, 6))
+    got = solve(ts, automaton, UPLOAD)
+    assert (got.stats["method"], got.stats["method_rule"]) == ("counter", "rule")
+    assert solve(ts, automaton, UPLOAD, method="pairs").stats["method_rule"] == "given"
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_rule_hands_a_large_optimum_over_to_the_pair_table(mode):
+    # weights 1 and 100..399: the optimum (498) lies far beyond the 16 probes the rule gives the counter
+    ts = _irregular_system(3, 40, [1, *range(100, 400)])
+    automaton = gf_all("upload")
+    got = solve(ts, automaton, UPLOAD, mode)
+    # the rule chose the counter (an irregular relation), which handed over
+    assert prefers_counter(got.stats["relation_nodes"], got.stats["state_bits"])
+    assert (got.stats["method"], got.stats["method_rule"]) == ("pairs", "rule")
+    ref = explicit_solve(ts, automaton, UPLOAD, mode)
+    assert KEY[mode](got) == KEY[mode](ref)
+    # asked for by name, the counter searches on to the same optimum
+    assert KEY[mode](solve(ts, automaton, UPLOAD, mode, method="counter")) == KEY[mode](ref)
+    check_lasso(ts, automaton, UPLOAD, got)
