@@ -1,0 +1,94 @@
+"""The symbolic engine's cost layers before and after, same run: aperiodic and periodic grids, far lots.
+
+    .venv/bin/python benchmarks/sym_layers.py --before DIR [--rows aperiodic:256,512 periodic:1024 far:64,128]
+        [--missions A,D] [--cost suffix] [--timeout 300]
+
+``DIR`` holds an older ``symplan`` package (e.g. ``git archive <commit> symplan | tar -x -C DIR``);
+each row runs in a child process, first with ``DIR`` put first on ``PYTHONPATH`` ("before"), then
+with this checkout ("after"), back to back, so both see the same machine load. A row times
+``symplan.symbolic.solve`` (CPU seconds, best of 3 while a run takes under a second; the grid's
+construction outside the clock) with its default method, and prints a Markdown table with the
+method each side ran, the optimum (which must agree) and the ratio before / after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+CHILD = r"""
+import json, sys, time
+sys.path.insert(0, {here!r})
+from auto_runner import _instance
+import symplan.symbolic as S
+req = json.loads(sys.argv[1])
+system, view, automaton, formula, pi = _instance(req)
+best, spent = float("inf"), 0.0
+for _ in range(3):
+    t = time.process_time()
+    lasso = S.solve(system, automaton, pi, req["cost"])
+    took = time.process_time() - t
+    best, spent = min(best, took), spent + took
+    if spent > 1.0:
+        break
+print(json.dumps({{"cpu_s": best, "cost": str(lasso.cost), "cost_run": str(lasso.cost_run),
+                  "method": lasso.stats.get("method"), "images": lasso.stats.get("image_ops")}}))
+"""
+
+
+def run(req: dict, before: Path | None, timeout: float) -> dict:
+    env = dict(os.environ)
+    if before is not None:
+        env["PYTHONPATH"] = f"{before}{os.pathsep}{env.get('PYTHONPATH', '')}"
+    code = CHILD.format(here=str(HERE))
+    try:
+        out = subprocess.run([sys.executable, "-c", code, json.dumps(req)], env=env, cwd=ROOT, timeout=timeout,
+                             capture_output=True, text=True, check=True)
+    except subprocess.TimeoutExpired:
+        return {"status": "timeout"}
+    except subprocess.CalledProcessError as e:
+        return {"status": "error: " + (e.stderr.strip().splitlines() or ["?"])[-1]}
+    return json.loads(out.stdout.strip().splitlines()[-1]) | {"status": "ok"}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--before", type=Path, required=True)
+    ap.add_argument("--rows", nargs="+", default=["aperiodic:256,512", "periodic:1024", "far:64,128,256,512"])
+    ap.add_argument("--missions", default="A,D")
+    ap.add_argument("--cost", default="suffix")
+    ap.add_argument("--timeout", type=float, default=300)
+    args = ap.parse_args()
+    lines = ["| family | N | mission | cost | before s (method) | after s (method) | before / after | optimum |",
+             "|---|---|---|---|---|---|---|---|"]
+    for spec in args.rows:
+        family, sizes = spec.split(":")
+        for mission in args.missions.split(","):
+            for n in (int(x) for x in sizes.split(",")):
+                req = {"family": "far-lots" if family == "far" else "grid", "n": n, "mission": mission,
+                       "engine": "symbolic", "length_period": 0 if family == "aperiodic" else 8, "cost": args.cost}
+                old, new = run(req, args.before, args.timeout), run(req, None, args.timeout)
+                keys = {"suffix": ("cost",), "run": ("cost_run",), "lex": ("cost", "cost_run")}[args.cost]
+                if old["status"] == new["status"] == "ok" and any(old[k] != new[k] for k in keys):
+                    raise SystemExit(f"the optima differ at {req}: {old} {new}")
+
+                def cell(r: dict) -> str:
+                    return f"{r['cpu_s']:.2f} ({r['method']})" if r["status"] == "ok" else r["status"]
+
+                ratio = f"{old['cpu_s'] / new['cpu_s']:.1f}×" if old["status"] == new["status"] == "ok" else "—"
+                c = new.get(keys[-1], old.get(keys[-1], "—"))
+                row = [family, n, mission, args.cost, cell(old), cell(new), ratio, c]
+                lines.append("| " + " | ".join(str(x) for x in row) + " |")
+                print(lines[-1], flush=True)
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
