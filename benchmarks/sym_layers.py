@@ -1,11 +1,11 @@
 """The symbolic engine's cost layers before and after, same run: aperiodic and periodic grids, far lots.
 
-    .venv/bin/python benchmarks/sym_layers.py --before DIR [--rows aperiodic:256,512 periodic:1024 far:64,128]
+    .venv/bin/python benchmarks/sym_layers.py --before DIR [--after DIR] [--rows aperiodic:256,512 periodic:1024 far:64,128]
         [--missions A,D] [--cost suffix] [--timeout 300]
 
 ``DIR`` holds an older ``symplan`` package (e.g. ``git archive <commit> symplan | tar -x -C DIR``);
 each row runs in a child process, first with ``DIR`` put first on ``PYTHONPATH`` ("before"), then
-with this checkout ("after"), back to back, so both see the same machine load. A row times
+with this checkout or ``--after DIR`` ("after"), back to back, so both see the same machine load. A row times
 ``symplan.symbolic.solve`` (CPU seconds, best of 3 while a run takes under a second; the grid's
 construction outside the clock) with its default method, and prints a Markdown table with the
 method each side ran, the optimum (which must agree) and the ratio before / after.
@@ -61,6 +61,7 @@ def run(req: dict, before: Path | None, timeout: float) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--before", type=Path, required=True)
+    ap.add_argument("--after", type=Path, default=None, help="default: this checkout")
     ap.add_argument("--rows", nargs="+", default=["aperiodic:256,512", "periodic:1024", "far:64,128,256,512"])
     ap.add_argument("--missions", default="A,D")
     ap.add_argument("--cost", default="suffix")
@@ -74,7 +75,7 @@ def main() -> None:
             for n in (int(x) for x in sizes.split(",")):
                 req = {"family": "far-lots" if family == "far" else "grid", "n": n, "mission": mission,
                        "engine": "symbolic", "length_period": 0 if family == "aperiodic" else 8, "cost": args.cost}
-                old, new = run(req, args.before, args.timeout), run(req, None, args.timeout)
+                old, new = run(req, args.before, args.timeout), run(req, args.after, args.timeout)
                 keys = {"suffix": ("cost",), "run": ("cost_run",), "lex": ("cost", "cost_run")}[args.cost]
                 if old["status"] == new["status"] == "ok" and any(old[k] != new[k] for k in keys):
                     raise SystemExit(f"the optima differ at {req}: {old} {new}")

@@ -22,12 +22,18 @@ __all__ = ["CostLayers", "SegmentLayers"]
 
 
 class CostLayers:
-    """The pending layers of a cost-layered search: cost -> raw images (``forward``: post, else pre)."""
+    """The pending layers of a cost-layered search: cost -> raw images (``forward``: post, else pre).
+
+    Forward, a layer's images stay over the ``nxt`` bits until the layer is popped, so a layer
+    that several weights' images reach is renamed to ``cur`` once, not once per image; backward,
+    the items are renamed to ``nxt`` once per expansion, not once per weight (a renaming costs
+    about as much as an image on small sets: 0.9 of 4.4 s on a far-lots grid, measured).
+    """
 
     def __init__(self, product: Any, forward: bool = True, bound: int | None = None):
         self.product = product
         self.mgr = product.mgr
-        self._step = product.post if forward else product.pre
+        self.forward = forward
         self.bound = bound
         self.pending: dict[int, Any] = {}
 
@@ -39,22 +45,31 @@ class CostLayers:
         return min(self.pending)
 
     def add(self, items: Any, cost: int) -> None:
-        """Put ``items`` raw into layer ``cost``."""
-        if items != self.mgr.false:
-            self.pending[cost] = self.pending[cost] | items if cost in self.pending else items
+        """Put ``items`` (over ``cur`` bits) raw into layer ``cost``."""
+        self._add(self.mgr.let(self.product.layout.cur_to_nxt, items) if self.forward else items, cost)
+
+    def _add(self, raw: Any, cost: int) -> None:
+        if raw != self.mgr.false:
+            self.pending[cost] = self.pending[cost] | raw if cost in self.pending else raw
 
     def expand(self, items: Any, cost: int) -> None:
         """Image ``items`` (settled at ``cost``) once per weight into the layers cost + w (≤ the bound)."""
+        mgr, lay = self.mgr, self.product.layout
+        if self.forward:
+            x, over = items, lay.cur_vars
+        else:
+            x, over = mgr.let(lay.cur_to_nxt, items), lay.nxt_vars
         for w, r in self.product.parts.items():
             c = cost + w
             if self.bound is not None and c > self.bound:
                 continue
-            self.add(self._step(items, r), c)
+            self._add(mgr.and_exists(x, r, over), c)
 
     def pop(self) -> tuple[int, Any]:
-        """Remove and return the least cost and its raw items."""
+        """Remove and return the least cost and its raw items (over ``cur`` bits)."""
         c = min(self.pending)
-        return c, self.pending.pop(c)
+        raw = self.pending.pop(c)
+        return c, self.mgr.let(self.product.layout.nxt_to_cur, raw) if self.forward else raw
 
 
 class SegmentLayers(CostLayers):
