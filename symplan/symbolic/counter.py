@@ -44,7 +44,8 @@ from typing import Any, Callable, Iterator
 from .bitvec import Vec, bits_for
 from .fixpoints import ForwardSearch, backward_rings, fair_states
 from .product import Product
-from .threshold import least_integer_threshold
+from ..errors import Infeasible
+from .threshold import bisect_threshold, least_integer_threshold
 from .witness import State, nearest_state, ring_path
 
 __all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "prefers_counter", "RADII",
@@ -55,6 +56,8 @@ RADII = (16, 64, 256)
 
 #: the rule's threshold on relation nodes per squared state bit (``prefers_counter``)
 IRREGULAR = 10
+#: the counter's least width in bits (``CounterGraph``)
+MIN_COUNTER_BITS = 4
 #: failing probes after which the rule's counter search hands over to the pair table
 HANDOVER_PROBES = 16
 
@@ -90,7 +93,9 @@ class CounterGraph:
     def __init__(self, p: Product, tau: int, parts: CounterParts):
         self.p, self.mgr, self.tau = p, p.mgr, tau
         lay, mgr = p.layout, p.mgr
-        self.k, self.k1 = k, k1 = lay.counter(bits_for(tau + 1))
+        # at least 4 bits: the probes up to τ = 15 share one counter width, so ``CounterParts``
+        # builds its τ-independent relation once, not at τ = 2, 4 and 8 again
+        self.k, self.k1 = k, k1 = lay.counter(max(MIN_COUNTER_BITS, bits_for(tau + 1)))
         # Only an edge into π needs τ in the relation (k + w ≤ τ before the reset); an edge off π
         # sets k' = k + w whatever τ, and the domain (k ≤ τ), which every image is cut to, bounds it.
         reset = mgr.false
@@ -216,14 +221,19 @@ class CounterSearch:
             g = self.graphs[tau] = CounterGraph(self.product, tau, self.parts)
         return g
 
-    def staged(self, question: StagePredicate) -> Callable[[CounterGraph, Any], Any]:
+    def staged(self, question: StagePredicate) -> Callable[..., Any]:
         """Return the predicate that asks ``question`` in each ball, then among all fair states (module docstring).
 
         Its data is (stage, the question's data); a warm start (a larger threshold's data) is used
-        by the stages up to its own, whose regions hold its W.
+        by the stages up to its own, whose regions hold its W. With ``balls_only`` the last stage
+        is skipped unless a ball already holds every reachable state; ``exact`` then says whether
+        a ``None`` answer is final.
         """
-        def holds(g: CounterGraph, warm: Any) -> Any:
+        def holds(g: CounterGraph, warm: Any, balls_only: bool = False) -> Any:
+            self.exact = False
             for stage, region in enumerate(self._regions()):
+                if balls_only and stage == len(RADII):
+                    return None
                 if stage == len(self.costs):
                     self.costs.append(ExactCosts(self.product, region))
                 if g.domains.get(stage) is None:
@@ -231,6 +241,7 @@ class CounterSearch:
                 data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
                 if data is not None:
                     return stage, data
+            self.exact = True
             return None
         return holds
 
@@ -247,6 +258,53 @@ class CounterSearch:
             if len(self.reach.rings) <= radius + 1 and self.reach.complete:
                 return  # the ball holds every reachable state: the answer is final
         yield self.fair
+
+    def least(self, question: StagePredicate, lower: int, upper: int, handover: int | None) -> tuple[int, Any, Any]:
+        """Return ``(τ, graph, data)`` for the least τ ≥ ``lower`` where ``question`` holds.
+
+        Upward, the probes ask inside the balls only (cheap whether they hold or not) until one
+        holds: an upper bound. Downward from it, each probe asks every stage, and the first that
+        fails proves the optimum — one global probe below the optimum instead of one per
+        threshold tried (1024×1024 aperiodic grid, mission D: τ = 1, 2, 3 took 0.3, 1.7 and 4.1
+        s globally). When no ball holds within ``HANDOVER_PROBES`` probes, ``Handover(handover)``
+        if ``handover`` is given, else the staged search upward (``least_integer_threshold``).
+        """
+        holds = self.staged(question)
+        counters = self.mgr.counters
+        tau = max(lower, min(self.product.weights, default=1), 1)
+        failed = tau - 1  # every threshold ≤ failed fails
+        for _ in range(HANDOVER_PROBES):
+            counters.probes += 1
+            g = self.graph(tau)
+            data = holds(g, None, balls_only=True)
+            if data is not None:
+                break
+            if self.exact:
+                failed = tau
+            if tau >= upper:
+                if self.exact:
+                    raise Infeasible()
+                break
+            tau = min(tau + max(1, tau // 4), upper)
+        else:
+            data = None
+        if data is None:
+            if handover is not None:
+                raise Handover(handover if handover >= 0 else failed + 1)
+            tau, g, data = least_integer_threshold(self, holds, lower=failed + 1, upper=upper,
+                                                   grow=lambda t: t + t // 4)
+            return tau, g, data[1]
+        if tau - failed > 4:  # a ball held far above the last failure: bisect down to it
+            tau, g, data = bisect_threshold(failed, tau, g, data, self.graph, holds, counters)
+            return tau, g, data[1]
+        while tau - 1 > failed:
+            counters.probes += 1
+            below = self.graph(tau - 1)
+            lower_data = holds(below, data)
+            if lower_data is None:
+                break
+            tau, g, data = tau - 1, below, lower_data
+        return tau, g, data[1]
 
 
 def _path(g: CounterGraph, start: CState, targets: Any, region: Any) -> list[CState]:
@@ -311,18 +369,10 @@ def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardS
     known: list[int | None] = [None]  # τ* once the lexicographic search has it
 
     def least(question: StagePredicate, lower: int) -> tuple[int, CounterGraph, Any]:
-        failures = [0]
-
-        def grow(t: int) -> int:
-            failures[0] += 1
-            if handover and failures[0] >= HANDOVER_PROBES:
-                # the pair table's first search (C, or C′ for run) may start past every failure
-                raise Handover(t + 1 if known[0] is None else known[0])
-            return t + t // 4
-
-        tau, g, (_, data) = least_integer_threshold(search, search.staged(question), lower=lower, upper=upper,
-                                                    grow=grow)
-        return tau, g, data
+        # a hand-over starts the pair table's first search (C, or C′ for run) past every failure
+        # (−1: the search's own), or at τ* once the lexicographic search has it
+        give = None if not handover else (-1 if known[0] is None else known[0])
+        return search.least(question, lower, upper, give)
 
     def cycle_reached(g: CounterGraph, domain: Any, warm: Any) -> Any:
         w = g.fair(domain, warm)

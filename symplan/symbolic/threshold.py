@@ -17,7 +17,7 @@ from typing import Any, Callable, Protocol
 from ..errors import Infeasible
 from .segments import PairTable, SegmentGraph
 
-__all__ = ["least_threshold", "least_integer_threshold"]
+__all__ = ["least_threshold", "least_integer_threshold", "bisect_threshold"]
 
 
 class IntegerGraphs(Protocol):
@@ -65,7 +65,7 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
             raise Infeasible()
         else:
             grown += table.settle_next()
-    hi, g_hi, data_hi = _bisect(failed, *found, table.graph, holds, counters)
+    hi, g_hi, data_hi = bisect_threshold(failed, *found, table.graph, holds, counters)
     table.observe()
     return table.costs[hi], g_hi, data_hi
 
@@ -92,10 +92,10 @@ def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: in
         if tau >= upper:
             raise Infeasible()
         tau = min(max(grow(tau), tau + 1), upper)
-    return _bisect(failed, tau, g, data, segments.graph, holds, counters)
+    return bisect_threshold(failed, tau, g, data, segments.graph, holds, counters)
 
 
-def _bisect(failed: int, hi: int, g_hi: Any, data_hi: Any,
+def bisect_threshold(failed: int, hi: int, g_hi: Any, data_hi: Any,
             graph_at: Callable[[int], Any], holds: Predicate, counters: Any) -> tuple[int, Any, Any]:
     """Narrow (failed, hi] to the least point where ``holds``, warm-starting each probe from ``hi``'s data."""
     while hi - failed > 1:
