@@ -1,7 +1,7 @@
 """The symbolic engine's cost layers before and after, same run: aperiodic and periodic grids, far lots.
 
-    .venv/bin/python benchmarks/sym_layers.py --before DIR [--after DIR] [--rows aperiodic:256,512 periodic:1024 far:64,128]
-        [--missions A,D] [--cost suffix] [--timeout 300]
+    .venv/bin/python benchmarks/sym_layers.py --before DIR [--after DIR]
+        [--rows aperiodic:256,512 periodic:1024 far:64,128] [--missions A,D] [--cost suffix] [--timeout 300]
 
 ``DIR`` holds an older ``symplan`` package (e.g. ``git archive <commit> symplan | tar -x -C DIR``);
 each row runs in a child process, first with ``DIR`` put first on ``PYTHONPATH`` ("before"), then
@@ -43,13 +43,17 @@ print(json.dumps({{"cpu_s": best, "cost": str(lasso.cost), "cost_run": str(lasso
 """
 
 
-def run(req: dict, before: Path | None, timeout: float) -> dict:
+def run(req: dict, tree: Path | None, timeout: float) -> dict:
+    """Run ``req`` in a child process importing ``symplan`` from ``tree`` (default: this checkout)."""
     env = dict(os.environ)
-    if before is not None:
-        env["PYTHONPATH"] = f"{before}{os.pathsep}{env.get('PYTHONPATH', '')}"
+    tree = ROOT if tree is None else tree
+    env["PYTHONPATH"] = f"{tree}{os.pathsep}{env.get('PYTHONPATH', '')}"
     code = CHILD.format(here=str(HERE))
+    code += f"\nassert S.__file__.startswith({str(tree)!r}), S.__file__\n"
     try:
-        out = subprocess.run([sys.executable, "-c", code, json.dumps(req)], env=env, cwd=ROOT, timeout=timeout,
+        # run from benchmarks/: ``python -c`` puts the working directory first on sys.path, and the
+        # checkout's root there would shadow the tree asked for
+        out = subprocess.run([sys.executable, "-c", code, json.dumps(req)], env=env, cwd=HERE, timeout=timeout,
                              capture_output=True, text=True, check=True)
     except subprocess.TimeoutExpired:
         return {"status": "timeout"}

@@ -10,22 +10,25 @@ every τ time units at most. So
             ``fixpoints.fair_states`` with the single condition F), and
     W(τ) ∩ {k = 0} ∩ S = the S-states with a fair cycle of segments ≤ τ (the pair table's W(τ)).
 
-No source bits and no table: each probe builds its relation (the partitions with ⌈log₂(τ+1)⌉
-counter bits beside them) and runs one fixpoint. It pays where the pair table's items — pairs of
-a source and a state — are large BDDs while the optimum is small (aperiodic road grids: the
-table's source bits double the variables the irregular lengths already make expensive), and
-loses where the optimum is large (far lots: each probe walks ~τ rings, and the integer search
-probes ~2 log τ times where the table probes its few arrival costs).
+No source bits and no table: each probe builds its relation (the partitions with the counter's
+bits beside them, below every other bit; the part that does not depend on τ is built once) and
+runs one fixpoint over the counter states a path from a π-state reaches (``ExactCosts``). It pays
+where the pair table's items — pairs of a source and a state — are large BDDs while the optimum
+is small (aperiodic road grids: the table's source bits double the variables the irregular
+lengths already make expensive), and loses where the optimum is large (far lots: each probe
+walks ~τ rings, and the integer search probes many times where the table probes its few arrival
+costs).
 
 Each probe looks near the initial states first: W(τ) inside the *ball* of the states the initial
 ones reach in 16, then 64, then 256 steps (the reachability search the probes share, grown that
 far), and only then among all fair states. A fair cycle inside a ball is one of the whole graph,
 so the answer stays exact; a ball is a small BDD (a diamond of a grid), so where the optimum's
 cycles are common the probe that holds costs a fraction of the global fixpoint (measured 0.2 s
-against 6.5 s on a 512×512 aperiodic grid, mission D at its optimum), and a probe that fails
-pays its balls and then the global fixpoint. Thresholds grow by a quarter (at least 1) instead
-of doubling: a failing probe is cheap (few states survive a threshold below the optimum), a
-holding one is not, and a holding probe far above the optimum is the dearest of all.
+against 6.5 s on a 512×512 aperiodic grid, mission D at its optimum). A probe that fails pays
+its balls and then the global fixpoint, so the search (``CounterSearch.least``) first climbs
+inside the balls only — thresholds growing by a quarter, at least 1 — until a ball holds, then
+walks down from there asking every stage: the first failure below proves the optimum, and is
+the only global probe that fails.
 
 The witness comes from the counter graph itself (``lasso_in``): a fewest-step path from a start
 to the nearest F-state of W(τ), then back to it inside W(τ) — onion rings, no segment expansion.
@@ -41,10 +44,10 @@ from __future__ import annotations
 
 from typing import Any, Callable, Iterator
 
+from ..errors import Infeasible
 from .bitvec import Vec, bits_for
 from .fixpoints import ForwardSearch, backward_rings, fair_states
 from .product import Product
-from ..errors import Infeasible
 from .threshold import bisect_threshold, least_integer_threshold
 from .witness import State, nearest_state, ring_path
 
