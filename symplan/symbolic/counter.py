@@ -105,7 +105,10 @@ class CounterGraph:
         for w, r in parts.into_pi.items():
             if w <= tau:
                 reset |= r & k.le_const(tau - w)
-        self.relation = parts.advance(k, k1) | (reset & k1.eq_const(0))
+        # two relations, imaged one after the other: their union would cost an operation over
+        # the whole shared part per threshold (0.6–1.1 s each at 1024², aperiodic, measured)
+        self.advance = parts.advance(k, k1)
+        self.reset = reset & k1.eq_const(0)
         self.zero = k.eq_const(0)
         #: the domain per stage of ``CounterSearch.staged`` (a stage's region is the same for every τ)
         self.domains: dict[int, Any] = {}
@@ -115,10 +118,13 @@ class CounterGraph:
         self.nxt_to_cur = {b: a for a, b in self.cur_to_nxt.items()}
 
     def pre(self, x: Any) -> Any:
-        return self.mgr.and_exists(self.mgr.let(self.cur_to_nxt, x), self.relation, self.nxt_vars)
+        mgr, y = self.mgr, self.mgr.let(self.cur_to_nxt, x)
+        return mgr.and_exists(y, self.advance, self.nxt_vars) | mgr.and_exists(y, self.reset, self.nxt_vars)
 
     def post(self, x: Any) -> Any:
-        return self.mgr.let(self.nxt_to_cur, self.mgr.and_exists(x, self.relation, self.cur_vars))
+        mgr = self.mgr
+        y = mgr.and_exists(x, self.advance, self.cur_vars) | mgr.and_exists(x, self.reset, self.cur_vars)
+        return mgr.let(self.nxt_to_cur, y)
 
     def cube(self, state: CState) -> Any:
         return self.p.layout.cube(state[0]) & self.k.eq_const(state[1])
