@@ -71,7 +71,7 @@ def prefers_counter(relation_nodes: int, state_bits: int) -> bool:
     Relation nodes per squared state bit separate the measured families cleanly: 2.4–4.3 on
     road grids whose lengths repeat and on far lots (the pair table's source bits share the
     arithmetic structure; the pair table was 2–5× faster there), 18–102 on aperiodic grids and
-    65–316 on unstructured systems (the counter was 1.1–4× faster). The counter's cost grows
+    65–316 on unstructured systems (the counter was 1.1–6× faster). The counter's cost grows
     with the optimum, so the rule's search hands over to the pair table (``Handover``) after
     ``HANDOVER_PROBES`` failing probes (thresholds past ~40 least weights).
     """
