@@ -122,7 +122,9 @@ def test_auto_on_a_grid_it_gives_the_explicit_engine_plans_it_as_both_engines_do
         lasso = auto_solve(grid_encoding(spec), automaton, m.pi, cost)
         assert lasso.stats["engine"] == "explicit" and "built from the grid" in lasso.stats["engine_choice"]
         sym = symplan.symbolic.solve(grid_encoding(spec), automaton, m.pi, cost)
-        assert (lasso.cost, lasso.cost_run) == (sym.cost, sym.cost_run)
+        # what the mode optimizes agrees (C for suffix, whose prefix — and so C′ — each engine picks its own way)
+        optimized = (lambda r: (r.cost,)) if cost == "suffix" else (lambda r: (r.cost, r.cost_run))
+        assert optimized(lasso) == optimized(sym)
         assert not check(GridView(spec), m.formula, m.pi, lasso)
     with pytest.raises(ModelError, match="explicit engine cannot plan"):
         explicit_form(object())
