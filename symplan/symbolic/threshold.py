@@ -12,12 +12,22 @@ the answer of the smallest holding threshold found so far, as a warm start for t
 from __future__ import annotations
 
 import bisect
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
 
 from ..errors import Infeasible
-from .segments import BoundedSegments, PairTable, SegmentGraph
+from .segments import PairTable, SegmentGraph
 
-__all__ = ["least_threshold", "least_integer_threshold"]
+__all__ = ["least_threshold", "least_integer_threshold", "bisect_threshold"]
+
+
+class IntegerGraphs(Protocol):
+    """What ``least_integer_threshold`` probes: a graph per integer threshold (``seg``, ``counter``)."""
+
+    mgr: Any
+    product: Any
+
+    def graph(self, tau: int) -> Any: ...
+
 
 #: predicate(graph, warm) -> its witness data when it holds at graph.tau, else None.
 Predicate = Callable[[Any, Any], Any]  # (a SegmentGraph or a BoundedGraph, a warm start) -> data or None
@@ -55,22 +65,23 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
             raise Infeasible()
         else:
             grown += table.settle_next()
-    hi, g_hi, data_hi = _bisect(failed, *found, table.graph, holds, counters)
+    hi, g_hi, data_hi = bisect_threshold(failed, *found, table.graph, holds, counters)
     table.observe()
     return table.costs[hi], g_hi, data_hi
 
 
-def least_integer_threshold(segments: BoundedSegments, holds: Predicate, lower: int,
-                            upper: int) -> tuple[int, Any, Any]:
+def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: int, upper: int,
+                            grow: Callable[[int], int] = lambda tau: 2 * tau) -> tuple[int, Any, Any]:
     """Return ``(τ, graph, data)`` for the least integer τ in [``lower``, ``upper``] where ``holds`` is not None.
 
-    The ``seg`` procedure has no table of segment costs to bisect over, so it searches the
-    integers: doubling from the least weight, then bisection. The least τ is a segment cost
-    anyway (feasibility only changes there). Raises ``Infeasible`` beyond ``upper``.
+    The ``seg`` and ``counter`` procedures have no table of segment costs to bisect over, so they
+    search the integers: from the least weight, τ → ``grow(τ)`` (default doubling) until the
+    predicate holds, then bisection. The least τ is a segment cost anyway (feasibility only
+    changes there). Raises ``Infeasible`` beyond ``upper``.
     """
     counters = segments.mgr.counters
     tau = max(lower, min(segments.product.weights, default=1), 1)
-    failed = lower - 1
+    failed = tau - 1  # below the least weight no segment exists; below ``lower`` nothing is asked
     while True:
         counters.probes += 1
         g = segments.graph(tau)
@@ -80,11 +91,11 @@ def least_integer_threshold(segments: BoundedSegments, holds: Predicate, lower: 
         failed = tau
         if tau >= upper:
             raise Infeasible()
-        tau = min(2 * tau, upper)
-    return _bisect(failed, tau, g, data, segments.graph, holds, counters)
+        tau = min(max(grow(tau), tau + 1), upper)
+    return bisect_threshold(failed, tau, g, data, segments.graph, holds, counters)
 
 
-def _bisect(failed: int, hi: int, g_hi: Any, data_hi: Any,
+def bisect_threshold(failed: int, hi: int, g_hi: Any, data_hi: Any,
             graph_at: Callable[[int], Any], holds: Predicate, counters: Any) -> tuple[int, Any, Any]:
     """Narrow (failed, hi] to the least point where ``holds``, warm-starting each probe from ``hi``'s data."""
     while hi - failed > 1:
