@@ -4,10 +4,16 @@ The family scripts (``auto_grids.py``, ``auto_far_lots.py``, ``auto_unstructured
 ``run_rows``: each run is ``python benchmarks/auto_runner.py '<json request>'`` under a time limit,
 so a run that is too slow or too large is a row of status ``timeout``/``memory`` and the table goes
 on. The child builds the instance (not timed), plans it with the engine (timed: CPU and wall
-seconds of ``solve``, best of up to 3 while they sum to under a second, and the process's peak RSS), verifies the plan with ``symplan.verify``
-(not timed) and prints one JSON row. ``auto`` is ``symplan.engine_choice``'s rule; its row names
-the engine it ran. Where the rule gives a grid to the explicit engine, ``auto`` builds the explicit
-system inside its clock (each repetition afresh), as a user planning the grid once would.
+seconds of ``solve``) and the process's peak RSS, verifies the plan with ``symplan.verify`` (not
+timed) and prints one JSON row. Each timed solve is the *first* solve of an instance built afresh
+— what a user pays who builds a system once and plans it once: the explicit engine's conversion
+of a ``WeightedTS`` to arrays is inside it, and a road grid reaches the explicit engine as the
+explicit system built from the grid inside the clock (``symplan.engine_choice.explicit_form``),
+in the ``explicit`` rows and where ``auto`` chose that engine alike. The row keeps the best of
+up to 3 such first solves while they sum to under a second. Both engines are imported before
+the clock, so ``auto`` is the rule with both loaded (its start-up rule, which weighs the
+explicit engine's import, does not apply). ``auto`` is ``symplan.engine_choice``'s rule; its
+row names the engine it ran.
 
 ``write_section`` puts a table between ``<!-- NAME:start -->`` and ``<!-- NAME:end -->`` in
 ``benchmarks/README.md`` (appending the section when it is new), so each script regenerates its

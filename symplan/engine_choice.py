@@ -147,9 +147,9 @@ def explicit_form(system: Any) -> WeightedTS:
     spec = _grid_spec(system)
     if spec is None:
         raise ModelError(f"the explicit engine cannot plan a {type(system).__name__}")
-    from .systems.grid import explicit_system
+    from .systems.grid_ts import grid_ts  # numpy arrays from the spec: no Python object per state
 
-    return explicit_system(spec)
+    return grid_ts(spec)
 
 
 def solve(system: Any, automaton: Buchi, pi: Formula, cost: str = "suffix", **options: Any) -> Lasso:

@@ -290,6 +290,18 @@ def grid_system(n: int, m: int | None = None, *, seed: int = 0, density: float |
                                      length_period=length_period))
 
 
+def _index_of(spec: GridSpec, name: str) -> int:
+    """Return the index of the grid state called ``name``, read from the name (``KeyError`` if none is)."""
+    try:
+        xs, rest = name[1:].split("_")
+        x, y, h = int(xs), int(rest[:-1]), HEADINGS.index(rest[-1])
+    except (ValueError, IndexError):
+        raise KeyError(name) from None
+    if not (name[0] == "i" and 0 <= x < spec.n and 0 <= y < spec.m) or spec.name(x, y, h) != name:
+        raise KeyError(name)
+    return spec.index(x, y, h)
+
+
 class _Lazy(Sequence[Any]):
     """A read-only sequence computed per index (names or labels of a grid too large to list)."""
 
@@ -301,7 +313,7 @@ class _Lazy(Sequence[Any]):
 
     def __getitem__(self, i: Any) -> Any:
         if isinstance(i, slice):
-            return [self._item(k) for k in range(*i.indices(self._count))]
+            return tuple(self._item(k) for k in range(*i.indices(self._count)))
         if not -self._count <= i < self._count:
             raise IndexError(i)
         return self._item(i % self._count)
@@ -338,15 +350,7 @@ class GridView:
 
     def index(self, name: str) -> int:
         """Return the index of the state called ``name`` (``KeyError`` if there is none)."""
-        spec = self.spec
-        try:
-            xs, rest = name[1:].split("_")
-            x, y, h = int(xs), int(rest[:-1]), HEADINGS.index(rest[-1])
-        except (ValueError, IndexError):
-            raise KeyError(name) from None
-        if not (name[0] == "i" and 0 <= x < spec.n and 0 <= y < spec.m) or spec.name(x, y, h) != name:
-            raise KeyError(name)
-        return spec.index(x, y, h)
+        return _index_of(self.spec, name)
 
     def weight(self, src: int, dst: int) -> Fraction | None:
         """Return w(src, dst), or ``None`` when there is no such edge."""
