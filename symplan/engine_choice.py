@@ -52,8 +52,8 @@ if TYPE_CHECKING:
     from .systems.grid import GridSpec
     from .systems.ts import WeightedTS
 
-__all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT",
-           "GRID_EXPLICIT_STATES", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
+__all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES",
+           "FAR_LOTS_EXPLICIT_STATES", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
 
 AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.
@@ -67,9 +67,14 @@ EXPLICIT_PRODUCT_LIMIT = 2_000_000
 #: Product states up to which the explicit engine's import (~0.4 s CPU more than the symbolic
 #: engine's) outweighs its faster solve (rule 5).
 STARTUP_PRODUCT = 10_000
-#: States up to which a road grid that does not repeat goes to the explicit engine (rule 2):
-#: 64², the largest size measured where the explicit engine, build included, was the faster one.
-GRID_EXPLICIT_STATES = 16_384
+#: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
+#: (rule 2): 256², where the explicit engine (the grid's build included) was still 1.1–1.5× faster;
+#: at 512² it was 1.3× slower on mission A and needed 2.9 GB against the symbolic engine's 0.2 GB.
+GRID_EXPLICIT_STATES = 262_144
+#: The same for a grid whose lengths repeat but whose lot pattern is as large as the grid (far
+#: lots, rule 2): 128², where the explicit engine was 2.8× faster on mission A and 1.1× slower on
+#: D; at 256² it was as fast on A and 1.4× slower on D.
+FAR_LOTS_EXPLICIT_STATES = 65_536
 
 
 @dataclass(frozen=True)
@@ -96,14 +101,16 @@ def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | 
         if spec is None or grid_repeats(spec):
             return Choice("symbolic", f"structured encoding {type(system).__name__}")
         grid = f"road grid {spec.n}×{spec.m} that does not repeat ({_why_not_repeating(spec)})"
-        product = system.num_states * buchi_states
-        if system.num_states > GRID_EXPLICIT_STATES or product > EXPLICIT_PRODUCT_LIMIT:
-            return Choice("symbolic", f"{grid}, {system.num_states:,} states > {GRID_EXPLICIT_STATES:,}")
+        states, product = system.num_states, system.num_states * buchi_states
+        limit = GRID_EXPLICIT_STATES if _lengths_irregular(spec) else FAR_LOTS_EXPLICIT_STATES
+        if states > limit:
+            return Choice("symbolic", f"{grid}, {states:,} states > {limit:,}")
+        if product > EXPLICIT_PRODUCT_LIMIT:
+            return Choice("symbolic", f"{grid}, {product:,} product states > {EXPLICIT_PRODUCT_LIMIT:,}")
         if product <= STARTUP_PRODUCT and "explicit" not in loaded:  # ... unless it is small and aperiodic
             return Choice("symbolic", f"{grid}, {product:,} product states <= {STARTUP_PRODUCT:,}: "
                                       "the symbolic engine starts faster")
-        return Choice("explicit", f"{grid}, {system.num_states:,} states <= {GRID_EXPLICIT_STATES:,}: "
-                                  "explicit system built from the grid")
+        return Choice("explicit", f"{grid}, {states:,} states <= {limit:,}: explicit system built from the grid")
     product = system.num_states * buchi_states
     if product > EXPLICIT_PRODUCT_LIMIT:
         return Choice("symbolic", f"explicit system, {product:,} product states > {EXPLICIT_PRODUCT_LIMIT:,}")
@@ -131,11 +138,15 @@ def grid_repeats(spec: GridSpec) -> bool:
     return spec.length_period is not None and spec.length_period < side and spec.period < side
 
 
+def _lengths_irregular(spec: GridSpec) -> bool:
+    """Whether the road lengths of ``spec`` do not repeat within its longer side."""
+    return spec.length_period is None or spec.length_period >= max(spec.n, spec.m)
+
+
 def _why_not_repeating(spec: GridSpec) -> str:
-    side = max(spec.n, spec.m)
-    if spec.length_period is None or spec.length_period >= side:
+    if _lengths_irregular(spec):
         return "road lengths drawn independently"
-    return f"lot pattern of period {spec.period} >= side {side}"
+    return f"lot pattern of period {spec.period} >= side {max(spec.n, spec.m)}"
 
 
 def explicit_form(system: Any) -> WeightedTS:

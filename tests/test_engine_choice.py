@@ -7,7 +7,8 @@ import random
 import pytest
 
 import symplan
-from symplan.engine_choice import EXPLICIT_PRODUCT_LIMIT, STARTUP_PRODUCT, choose, explicit_form, solve as auto_solve
+from symplan.engine_choice import (EXPLICIT_PRODUCT_LIMIT, FAR_LOTS_EXPLICIT_STATES, GRID_EXPLICIT_STATES, STARTUP_PRODUCT,
+                                   choose, explicit_form, solve as auto_solve)
 from symplan.errors import ModelError
 from symplan.explicit import solve as explicit_solve
 from symplan.ltl.parse import parse
@@ -95,14 +96,25 @@ def test_a_grid_that_does_not_repeat_goes_to_the_explicit_engine_while_small():
     aperiodic = grid_encoding(grid_spec(64, seed=0, length_period=None))
     choice = choose(aperiodic, d, "suffix", loaded=both)
     assert choice.engine == "explicit" and "road lengths drawn independently" in choice.reason
-    assert choose(grid_encoding(grid_spec(128, seed=0, length_period=None)), d, "suffix", loaded=both).engine == "symbolic"
+    # irregular lengths: explicit up to 256² (GRID_EXPLICIT_STATES) while the product fits, symbolic beyond
+    side = 256
+    assert side * side * 4 == GRID_EXPLICIT_STATES
+    at_limit = grid_encoding(grid_spec(side, seed=0, length_period=None))
+    assert choose(at_limit, d, "suffix", loaded=both).engine == "explicit"
+    over = choose(grid_encoding(grid_spec(side + 1, seed=0, length_period=None)), d, "suffix", loaded=both)
+    assert over.engine == "symbolic" and f"{4 * (side + 1) ** 2:,} states > {GRID_EXPLICIT_STATES:,}" in over.reason
+    f = EXPLICIT_PRODUCT_LIMIT // GRID_EXPLICIT_STATES + 1  # Büchi states that push its product past the limit
+    by_product = choose(at_limit, f, "suffix", loaded=both)
+    assert by_product.engine == "symbolic" and "product states >" in by_product.reason
     # a length period as long as the side is no repetition; a shorter one is
     assert choose(grid_encoding(grid_spec(32, seed=0, length_period=32)), d, "suffix", loaded=both).engine == "explicit"
     assert choose(grid_encoding(grid_spec(64, seed=0, length_period=8)), d, "suffix", loaded=both).engine == "symbolic"
     # far lots: a lot pattern as large as the grid
-    far = grid_spec(64, seed=0, period=64, density="0.0001")
-    assert len(far.pattern) == 2
-    assert choose(grid_encoding(far), d, "suffix", loaded=both).engine == "explicit"
+    # far lots: a lot pattern as large as the grid, explicit up to 128² (FAR_LOTS_EXPLICIT_STATES)
+    far = grid_spec(128, seed=0, period=128, density="0.00001")
+    assert len(far.pattern) == 2 and far.num_states == FAR_LOTS_EXPLICIT_STATES
+    choice = choose(grid_encoding(far), d, "suffix", loaded=both)
+    assert choice.engine == "explicit" and "lot pattern of period 128" in choice.reason
     assert choose(grid_encoding(grid_spec(256, seed=0, period=256, density="0.00001")), d, "suffix",
                   loaded=both).engine == "symbolic"
     # small: the start-up rule, as for an explicit system

@@ -42,12 +42,14 @@ def _set_memory_limit(megabytes: int | None) -> None:
 
 
 def _build(request: dict[str, Any]) -> tuple[Any, Any]:
-    from ..systems.grid import explicit_system, grid_spec
+    from ..systems.grid import grid_spec
 
     spec = grid_spec(request["grid"], request.get("m"), seed=request.get("seed", 0),
                      density=request.get("density", "0.25"), length_period=request.get("length_period", 8) or None)
-    if request["engine"] == "explicit":
-        return spec, explicit_system(spec)
+    if request["engine"] == "explicit":  # the explicit system built from the grid by numpy, as auto builds it
+        from ..systems.grid_ts import grid_ts
+
+        return spec, grid_ts(spec)
     from ..symbolic.grid_encoding import grid_encoding
 
     return spec, grid_encoding(spec, **request.get("encoding", {}))
@@ -174,7 +176,10 @@ def execute(request: dict[str, Any]) -> dict[str, Any]:
         # Imports first, outside the clock: the rows time the work, not Python's start-up.
         import importlib
 
-        for name in (("engine_choice", "symbolic") if request["engine"] == "auto" else (request["engine"],)):
+        # auto may run either engine: both are imported here, so neither's import (scipy's for the
+        # explicit one) is inside its clock, as it is not for a row that names its engine
+        for name in (("engine_choice", "symbolic", "explicit") if request["engine"] == "auto"
+                     else (request["engine"],)):
             importlib.import_module(f"symplan.{name}")
         importlib.import_module("symplan.workloads.grid_missions")
         importlib.import_module("symplan.ltl.translate")
