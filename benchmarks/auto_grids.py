@@ -41,8 +41,9 @@ def main() -> None:
     cmd = "benchmarks/auto_grids.py" + ("" if periodic else " --length-period 0")
     text = (f"### Road grids N×N, {what} (`{cmd}`)\n\n"
             f"{machine()}. Lot density 0.25, cost C, timeout {args.timeout:g} s per run. Seconds are CPU "
-            "seconds of the engine's solve (the instance's construction and the plan's verification are "
-            "outside the clock). `auto` runs the rule's choice; `auto / best` is its time over the faster "
+            "seconds of the engine's first solve (best of up to 3 fresh instances; the grid's explicit "
+            "build is inside the clock, the encoding's construction and the plan's verification outside). "
+            "`auto` runs the rule's choice; `auto / best` is its time over the faster "
             "engine's in the same run. A `timeout` or `memory` cell stops that engine at the larger sizes.\n\n"
             f"{table(rows, 'N')}\n\n![{name}](auto-{name}.png)\n")
     write_section(name, text)

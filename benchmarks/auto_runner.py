@@ -62,16 +62,16 @@ def _instance(req: dict[str, Any]):
     from symplan.ltl.translate import translate
     from symplan.verify import specification
 
-    family, engine = req["family"], req["engine"]
+    family = req["family"]
     if family in ("grid", "far-lots"):
         from symplan.symbolic.grid_encoding import grid_encoding
-        from symplan.systems.grid import GridView, explicit_system
+        from symplan.systems.grid import GridView
         from symplan.workloads.grid_missions import mission
 
         spec = _grid_spec(req)
         m = mission(req["mission"])
-        system = explicit_system(spec) if engine == "explicit" else grid_encoding(spec)
-        return system, GridView(spec), translate(specification(m.formula, m.pi)), m.formula, m.pi
+        # every engine gets the grid; the explicit one's build from it is timed (``child``)
+        return grid_encoding(spec), GridView(spec), translate(specification(m.formula, m.pi)), m.formula, m.pi
     sys.path.insert(0, str(HERE))
     import tomllib
 
@@ -87,36 +87,35 @@ def _instance(req: dict[str, Any]):
 
 def child(req: dict[str, Any]) -> dict[str, Any]:
     import symplan.explicit  # imports first: the rows time the planning, not Python's start-up
-    import symplan.symbolic  # noqa: F401
-    from symplan.engine_choice import choose
+    import symplan.symbolic
+    from symplan.engine_choice import choose, explicit_form
     from symplan.verify import check
 
     row: dict[str, Any] = {k: req[k] for k in ("family", "n", "mission", "engine")}
     row["length_period"] = req.get("length_period", 8)
-    system, view, automaton, formula, pi = _instance(req)
-    row["states"], row["buchi"] = system.num_states, automaton.num_states
-    engine = req["engine"]
-    if engine == "auto":
-        choice = choose(system, automaton.num_states, req.get("cost", "suffix"))
-        engine, row["ran"], row["reason"] = choice.engine, choice.engine, choice.reason
-    solve = symplan.symbolic.solve if engine == "symbolic" else symplan.explicit.solve
-    if req["engine"] == "auto" and engine == "explicit":
-        # a grid the rule gives the explicit engine is built explicitly inside the clock: auto pays it
-        from symplan.engine_choice import explicit_form
-
-        def solve(system, automaton, pi, cost, _solve=solve):  # type: ignore[no-redef]
-            return _solve(explicit_form(system), automaton, pi, cost)
-    # best of up to 3 while the runs are short (a tenth of a second is mostly noise on a shared machine)
+    cost = req.get("cost", "suffix")
+    # best of up to 3 while the runs are short (a tenth of a second is mostly noise on a shared
+    # machine), each the first solve of an instance built afresh (outside the clock): nothing an
+    # earlier solve converted or cached (WeightedTS.arrays, integer_weights) is reused
     best_cpu = best_wall = float("inf")
     spent = 0.0
     for _ in range(3):
+        system, view, automaton, formula, pi = _instance(req)
+        engine = req["engine"]
+        if engine == "auto":
+            choice = choose(system, automaton.num_states, cost)
+            engine, row["ran"], row["reason"] = choice.engine, choice.engine, choice.reason
+        solve = symplan.symbolic.solve if engine == "symbolic" else symplan.explicit.solve
         cpu, wall = time.process_time(), time.perf_counter()
-        lasso = solve(system, automaton, pi, req.get("cost", "suffix"))
+        # a grid reaches the explicit engine as the explicit system built from it, inside the clock,
+        # whether the rule chose that engine or the row names it: both pay the build alike
+        lasso = solve(explicit_form(system) if engine == "explicit" else system, automaton, pi, cost)
         took = time.process_time() - cpu
         best_cpu, best_wall = min(best_cpu, took), min(best_wall, time.perf_counter() - wall)
         spent += took
         if spent > 1.0:
             break
+    row["states"], row["buchi"] = system.num_states, automaton.num_states
     row["cpu_s"], row["wall_s"] = best_cpu, best_wall
     row["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     faults = check(view, formula, pi, lasso)

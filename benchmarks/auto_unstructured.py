@@ -37,8 +37,9 @@ def main() -> None:
         rows = run_rows(requests, args.timeout)
         sections.append(f"`{family}`:\n\n{table(rows, 'n')}\n")
     text = ("### Unstructured systems (`benchmarks/auto_unstructured.py`)\n\n"
-            f"{machine()}. Cost C, timeout {args.timeout:g} s per run; CPU seconds of the engine's solve "
-            "(building the system is outside the clock).\n\n" + "\n".join(sections))
+            f"{machine()}. Cost C, timeout {args.timeout:g} s per run; CPU seconds of the engine's "
+            "first solve (best of up to 3 systems built afresh outside the clock; the conversion to arrays "
+            "inside).\n\n" + "\n".join(sections))
     write_section("unstructured", text)
     print(text)
 
