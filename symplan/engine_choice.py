@@ -5,19 +5,20 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
 
 1. cost ``average``                       → explicit (the only engine that plans it);
 2. a road grid encoding (``GridEncoding``) that does not repeat within its sides — its road
-   lengths drawn independently (``length_period`` None or at least the side) or its lot pattern
-   as large as the grid (one far gather lot and one far upload lot) — and of at most
-   ``GRID_EXPLICIT_STATES`` states → explicit, on the explicit system built from the grid
-   (``symplan.systems.grid.explicit_system``, counted in the solve). Without repetition the
-   grid's BDDs grow with its size (a relation term per row and column, or per lot) and the
-   symbolic engine's cost layers with the distance between lots: at 64² the explicit engine's
-   solve was 2.3–4.3× faster on aperiodic grids and 4–14× on far lots, and ``auto`` (build
-   included) took 0.2–1.2× the symbolic engine's time; at 128² the explicit solve alone was
-   0.8–3.4× as fast, but the build (0.38 s there) and first conversion take most of that back
-   (benchmarks/README.md);
+   lengths drawn independently (``length_period`` None or at least the side), of at most
+   ``GRID_EXPLICIT_STATES`` (256²) states, or its lengths repeating but its lot pattern as large
+   as the grid (one far gather lot and one far upload lot), of at most
+   ``FAR_LOTS_EXPLICIT_STATES`` (128²) states; in both cases with a product of at most
+   ``EXPLICIT_PRODUCT_LIMIT`` → explicit, on the explicit system built from the grid by numpy
+   (``symplan.systems.grid_ts``, inside the solve: 0.01 s at 64², 0.1 s at 256²). Without
+   repetition the grid's BDDs grow with its size (a relation term per row and column, or per
+   lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
+   solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
+   engine 1.1–1.5× faster at 256² (missions A, B, D), 1.3× slower at 512² (A, with 2.9 GB
+   against 0.2 GB); far lots, 2.8× faster at 128² on A and 1.1× slower on D, a tie on A and 1.4×
+   slower on D at 256²;
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
-   → symbolic: the symbolic engine was 2.9–4.9× faster on periodic grids of 64², 65–94× at 256²,
-   and within 0.7–1.3× of the explicit one (build not counted) on aperiodic grids from 128²;
+   → symbolic: the symbolic engine was 3–5× faster on periodic grids of 64² and 65–94× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
    product (states × Büchi states, an upper bound on the reachable part) exceeds
    ``EXPLICIT_PRODUCT_LIMIT``; then symbolic. On explicit systems the explicit engine was the

@@ -43,6 +43,17 @@ def test_both_engines_finish_agree_and_report_sizes():
     assert symbolic["backend"] in ("cudd", "autoref") and symbolic["bdd_nodes"] > 0 and symbolic["tau_probes"] >= 1
 
 
+def test_an_auto_row_has_both_engines_imported_before_its_clock():
+    # A fresh worker: were only the symbolic engine imported, the rule's start-up reason (the
+    # explicit engine not loaded yet) would send this small aperiodic grid to the symbolic engine
+    # and time scipy's import inside the solve had it not.
+    request = {"grid": 8, "length_period": 0, "mission": "A", "engine": "auto"}
+    proc = subprocess.run([sys.executable, "-m", "symplan.workloads.bench_worker", json.dumps(request)],
+                          capture_output=True, text=True, check=True, cwd=ROOT, timeout=120)
+    row = json.loads(proc.stdout)
+    assert row["status"] == "ok" and row["verified"] and row["backend"] == "scipy"  # the explicit engine ran
+
+
 def test_a_run_over_its_time_limit_is_killed_and_reported_as_timeout():
     row = run_one(BenchRun(grid=64, mission="D", engine="explicit", timeout=0.2))
     assert row["status"] == "timeout"
