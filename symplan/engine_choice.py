@@ -9,12 +9,12 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    ``GRID_EXPLICIT_STATES`` (256²) states, or its lengths repeating but its lot pattern as large
    as the grid (one far gather lot and one far upload lot), of at most
    ``FAR_LOTS_EXPLICIT_STATES`` (128²) states; in both cases with a product of at most
-   ``EXPLICIT_PRODUCT_LIMIT`` → explicit, on the explicit system built from the grid by numpy
+   ``GRID_PRODUCT_LIMIT`` → explicit, on the explicit system built from the grid by numpy
    (``symplan.systems.grid_ts``, inside the solve: 0.01 s at 64², 0.1 s at 256²). Without
    repetition the grid's BDDs grow with its size (a relation term per row and column, or per
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
-   engine 1.1–1.5× faster at 256² (missions A, B, D), 1.3× slower at 512² (A, with 2.9 GB
+   engine 1.1–1.5× faster at 256² (missions A, B, D, F), 1.3× slower at 512² (A, with 2.9 GB
    against 0.2 GB); far lots, 2.8× faster at 128² on A and 1.1× slower on D, a tie on A and 1.4×
    slower on D at 256²;
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
@@ -54,7 +54,7 @@ if TYPE_CHECKING:
     from .systems.ts import WeightedTS
 
 __all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES",
-           "FAR_LOTS_EXPLICIT_STATES", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
+           "FAR_LOTS_EXPLICIT_STATES", "GRID_PRODUCT_LIMIT", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
 
 AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.
@@ -76,6 +76,12 @@ GRID_EXPLICIT_STATES = 262_144
 #: lots, rule 2): 128², where the explicit engine was 2.8× faster on mission A and 1.1× slower on
 #: D; at 256² it was as fast on A and 1.4× slower on D.
 FAR_LOTS_EXPLICIT_STATES = 65_536
+#: The product (states × Büchi states) up to which such a grid goes to the explicit engine: a
+#: grid's reachable product is a fraction of the full one (each lane's lot), so its memory per full
+#: product state is below a JSON system's — at 256² missions A–F (0.79–3.7 M product states) took
+#: 0.75–0.91 GB, and mission F there was 1.4× faster explicit. This bound admits 256² with up to 15
+#: Büchi states (at most ~1 GB by those numbers).
+GRID_PRODUCT_LIMIT = 4_000_000
 
 
 @dataclass(frozen=True)
@@ -106,8 +112,8 @@ def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | 
         limit = GRID_EXPLICIT_STATES if _lengths_irregular(spec) else FAR_LOTS_EXPLICIT_STATES
         if states > limit:
             return Choice("symbolic", f"{grid}, {states:,} states > {limit:,}")
-        if product > EXPLICIT_PRODUCT_LIMIT:
-            return Choice("symbolic", f"{grid}, {product:,} product states > {EXPLICIT_PRODUCT_LIMIT:,}")
+        if product > GRID_PRODUCT_LIMIT:
+            return Choice("symbolic", f"{grid}, {product:,} product states > {GRID_PRODUCT_LIMIT:,}")
         if product <= STARTUP_PRODUCT and "explicit" not in loaded:  # ... unless it is small and aperiodic
             return Choice("symbolic", f"{grid}, {product:,} product states <= {STARTUP_PRODUCT:,}: "
                                       "the symbolic engine starts faster")

@@ -7,8 +7,8 @@ import random
 import pytest
 
 import symplan
-from symplan.engine_choice import (EXPLICIT_PRODUCT_LIMIT, FAR_LOTS_EXPLICIT_STATES, GRID_EXPLICIT_STATES, STARTUP_PRODUCT,
-                                   choose, explicit_form, solve as auto_solve)
+from symplan.engine_choice import (EXPLICIT_PRODUCT_LIMIT, FAR_LOTS_EXPLICIT_STATES, GRID_EXPLICIT_STATES,
+                                   GRID_PRODUCT_LIMIT, STARTUP_PRODUCT, choose, explicit_form, solve as auto_solve)
 from symplan.errors import ModelError
 from symplan.explicit import solve as explicit_solve
 from symplan.ltl.parse import parse
@@ -103,9 +103,10 @@ def test_a_grid_that_does_not_repeat_goes_to_the_explicit_engine_while_small():
     assert choose(at_limit, d, "suffix", loaded=both).engine == "explicit"
     over = choose(grid_encoding(grid_spec(side + 1, seed=0, length_period=None)), d, "suffix", loaded=both)
     assert over.engine == "symbolic" and f"{4 * (side + 1) ** 2:,} states > {GRID_EXPLICIT_STATES:,}" in over.reason
-    f = EXPLICIT_PRODUCT_LIMIT // GRID_EXPLICIT_STATES + 1  # Büchi states that push its product past the limit
-    by_product = choose(at_limit, f, "suffix", loaded=both)
-    assert by_product.engine == "symbolic" and "product states >" in by_product.reason
+    f = GRID_PRODUCT_LIMIT // GRID_EXPLICIT_STATES  # Büchi states at the grid's product limit, then one more
+    assert f >= 14 and choose(at_limit, f, "suffix", loaded=both).engine == "explicit"  # mission F's 14 fit
+    by_product = choose(at_limit, f + 1, "suffix", loaded=both)
+    assert by_product.engine == "symbolic" and f"product states > {GRID_PRODUCT_LIMIT:,}" in by_product.reason
     # a length period as long as the side is no repetition; a shorter one is
     assert choose(grid_encoding(grid_spec(32, seed=0, length_period=32)), d, "suffix", loaded=both).engine == "explicit"
     assert choose(grid_encoding(grid_spec(64, seed=0, length_period=8)), d, "suffix", loaded=both).engine == "symbolic"
