@@ -4,19 +4,19 @@ The rule reads only what is known before any planning (the system's kind and sta
 road grid's periods, the Büchi automaton's state count, the cost mode):
 
 1. cost ``average``                       → explicit (the only engine that plans it);
-2. a road grid encoding (``GridEncoding``) that does not repeat within its sides — its road
-   lengths drawn independently (``length_period`` None or at least the side), of at most
-   ``GRID_EXPLICIT_STATES`` (256²) states, or its lengths repeating but its lot pattern as large
-   as the grid (one far gather lot and one far upload lot), of at most
-   ``FAR_LOTS_EXPLICIT_STATES`` (128²) states; in both cases with a product of at most
-   ``GRID_PRODUCT_LIMIT`` → explicit, on the explicit system built from the grid by numpy
-   (``symplan.systems.grid_ts``, inside the solve: 0.01 s at 64², 0.1 s at 256²). Without
+2. a road grid encoding (``GridEncoding``) that does not repeat within its sides → explicit,
+   on the explicit system built from the grid by numpy, when its road lengths are drawn
+   independently (``length_period`` None or at least the side) and it has at most
+   ``GRID_EXPLICIT_STATES`` (256²) states and ``GRID_PRODUCT_LIMIT`` product states, or when its
+   lengths repeat but its lot pattern is as large as the grid (one far gather lot and one far
+   upload lot) and its product is at most ``FAR_LOTS_PRODUCT_LIMIT``. The build
+   (``symplan.systems.grid_ts``) is inside the solve: 0.01 s at 64², 0.1 s at 256². Without
    repetition the grid's BDDs grow with its size (a relation term per row and column, or per
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
    engine 1.1–1.5× faster at 256² (missions A, B, D, F), 1.3× slower at 512² (A, with 2.9 GB
-   against 0.2 GB); far lots, 2.8× faster at 128² on A and 1.1× slower on D, a tie on A and 1.4×
-   slower on D at 256²;
+   against 0.2 GB); far lots, the crossover near a million product states (the constant's
+   comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3–5× faster on periodic grids of 64² and 65–94× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
@@ -54,7 +54,7 @@ if TYPE_CHECKING:
     from .systems.ts import WeightedTS
 
 __all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES",
-           "FAR_LOTS_EXPLICIT_STATES", "GRID_PRODUCT_LIMIT", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
+           "FAR_LOTS_PRODUCT_LIMIT", "GRID_PRODUCT_LIMIT", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
 
 AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.
@@ -72,10 +72,12 @@ STARTUP_PRODUCT = 10_000
 #: (rule 2): 256², where the explicit engine (the grid's build included) was still 1.1–1.5× faster;
 #: at 512² it was 1.3× slower on mission A and needed 2.9 GB against the symbolic engine's 0.2 GB.
 GRID_EXPLICIT_STATES = 262_144
-#: The same for a grid whose lengths repeat but whose lot pattern is as large as the grid (far
-#: lots, rule 2): 128², where the explicit engine was 2.8× faster on mission A and 1.1× slower on
-#: D; at 256² it was as fast on A and 1.4× slower on D.
-FAR_LOTS_EXPLICIT_STATES = 65_536
+#: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
+#: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. The crossover
+#: follows the product, not the side: at 128² the explicit engine was 1.6–2.8× faster on mission
+#: A (196,608 product states) and 0.6–1.1× on D (458,752); at 256² 0.7–1.0× on A (786,432) but
+#: 1.0–1.4× slower on D (1,835,008), and 2.6× slower on A at 512² (3.1 M).
+FAR_LOTS_PRODUCT_LIMIT = 1_000_000
 #: The product (states × Büchi states) up to which such a grid goes to the explicit engine: a
 #: grid's reachable product is a fraction of the full one (each lane's lot), so its memory per full
 #: product state is below a JSON system's — at 256² missions A–F (0.79–3.7 M product states) took
@@ -109,15 +111,17 @@ def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | 
             return Choice("symbolic", f"structured encoding {type(system).__name__}")
         grid = f"road grid {spec.n}×{spec.m} that does not repeat ({_why_not_repeating(spec)})"
         states, product = system.num_states, system.num_states * buchi_states
-        limit = GRID_EXPLICIT_STATES if _lengths_irregular(spec) else FAR_LOTS_EXPLICIT_STATES
-        if states > limit:
-            return Choice("symbolic", f"{grid}, {states:,} states > {limit:,}")
-        if product > GRID_PRODUCT_LIMIT:
-            return Choice("symbolic", f"{grid}, {product:,} product states > {GRID_PRODUCT_LIMIT:,}")
+        irregular = _lengths_irregular(spec)
+        if irregular and states > GRID_EXPLICIT_STATES:
+            return Choice("symbolic", f"{grid}, {states:,} states > {GRID_EXPLICIT_STATES:,}")
+        most = GRID_PRODUCT_LIMIT if irregular else FAR_LOTS_PRODUCT_LIMIT
+        if product > most:
+            return Choice("symbolic", f"{grid}, {product:,} product states > {most:,}")
         if product <= STARTUP_PRODUCT and "explicit" not in loaded:  # ... unless it is small and aperiodic
             return Choice("symbolic", f"{grid}, {product:,} product states <= {STARTUP_PRODUCT:,}: "
                                       "the symbolic engine starts faster")
-        return Choice("explicit", f"{grid}, {states:,} states <= {limit:,}: explicit system built from the grid")
+        return Choice("explicit", f"{grid}, {product:,} product states <= {most:,}: "
+                                  "explicit system built from the grid")
     product = system.num_states * buchi_states
     if product > EXPLICIT_PRODUCT_LIMIT:
         return Choice("symbolic", f"explicit system, {product:,} product states > {EXPLICIT_PRODUCT_LIMIT:,}")

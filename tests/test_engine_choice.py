@@ -7,7 +7,7 @@ import random
 import pytest
 
 import symplan
-from symplan.engine_choice import (EXPLICIT_PRODUCT_LIMIT, FAR_LOTS_EXPLICIT_STATES, GRID_EXPLICIT_STATES,
+from symplan.engine_choice import (EXPLICIT_PRODUCT_LIMIT, FAR_LOTS_PRODUCT_LIMIT, GRID_EXPLICIT_STATES,
                                    GRID_PRODUCT_LIMIT, STARTUP_PRODUCT, choose, explicit_form, solve as auto_solve)
 from symplan.errors import ModelError
 from symplan.explicit import solve as explicit_solve
@@ -110,14 +110,17 @@ def test_a_grid_that_does_not_repeat_goes_to_the_explicit_engine_while_small():
     # a length period as long as the side is no repetition; a shorter one is
     assert choose(grid_encoding(grid_spec(32, seed=0, length_period=32)), d, "suffix", loaded=both).engine == "explicit"
     assert choose(grid_encoding(grid_spec(64, seed=0, length_period=8)), d, "suffix", loaded=both).engine == "symbolic"
-    # far lots: a lot pattern as large as the grid
-    # far lots: a lot pattern as large as the grid, explicit up to 128² (FAR_LOTS_EXPLICIT_STATES)
+    # far lots: a lot pattern as large as the grid, explicit while the product is at most FAR_LOTS_PRODUCT_LIMIT
     far = grid_spec(128, seed=0, period=128, density="0.00001")
-    assert len(far.pattern) == 2 and far.num_states == FAR_LOTS_EXPLICIT_STATES
+    assert len(far.pattern) == 2
     choice = choose(grid_encoding(far), d, "suffix", loaded=both)
     assert choice.engine == "explicit" and "lot pattern of period 128" in choice.reason
-    assert choose(grid_encoding(grid_spec(256, seed=0, period=256, density="0.00001")), d, "suffix",
-                  loaded=both).engine == "symbolic"
+    far = grid_encoding(grid_spec(256, seed=0, period=256, density="0.00001"))
+    a = translate(specification(mission("A").formula, mission("A").pi)).num_states
+    assert far.num_states * a <= FAR_LOTS_PRODUCT_LIMIT < far.num_states * d
+    assert choose(far, a, "suffix", loaded=both).engine == "explicit"
+    over = choose(far, d, "suffix", loaded=both)
+    assert over.engine == "symbolic" and f"product states > {FAR_LOTS_PRODUCT_LIMIT:,}" in over.reason
     # small: the start-up rule, as for an explicit system
     tiny = grid_encoding(grid_spec(16, seed=0, length_period=None))
     assert choose(tiny, d, "suffix", loaded=()).engine == "symbolic"
