@@ -35,7 +35,7 @@ def main() -> None:
     plot(rows, HERE / "auto-far-lots.png", "far lots: one gather, one upload lot at opposite corners")
     text = ("### Far lots: one gather and one upload lot at opposite corners (`benchmarks/auto_far_lots.py`)\n\n"
             f"{machine()}. Road lengths repeat every 8 blocks, cost C, timeout {args.timeout:g} s per run; CPU "
-            "seconds of the engine's solve, as above.\n\n"
+            "seconds of the engine's first solve, the explicit build included, as above.\n\n"
             f"{table(rows, 'N')}\n\n![far-lots](auto-far-lots.png)\n")
     write_section("far-lots", text)
     print(text)
