@@ -18,7 +18,7 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    against 0.2 GB); far lots, the crossover near a million product states (the constant's
    comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
-   → symbolic: the symbolic engine was 3–5× faster on periodic grids of 64² and 65–94× at 256²;
+   → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
    product (states × Büchi states, an upper bound on the reachable part) exceeds
    ``EXPLICIT_PRODUCT_LIMIT``; then symbolic. On explicit systems the explicit engine was the
