@@ -14,9 +14,9 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    repetition the grid's BDDs grow with its size (a relation term per row and column, or per
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
-   engine 1.1–1.5× faster at 256² (missions A, B, D, F), 1.3× slower at 512² (A, with 2.9 GB
-   against 0.2 GB); far lots, the crossover near a million product states (the constant's
-   comment);
+   engine 1.1–1.5× faster at 256² (missions A, B, D, F), as fast at 512² (A, 13.3 s against 12.6 s, with 2.2 GB
+   against 0.2 GB); far lots, the crossover between 2 and 3 million product states (the
+   constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
@@ -70,14 +70,14 @@ EXPLICIT_PRODUCT_LIMIT = 2_000_000
 STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
 #: (rule 2): 256², where the explicit engine (the grid's build included) was still 1.1–1.5× faster;
-#: at 512² it was 1.3× slower on mission A and needed 2.9 GB against the symbolic engine's 0.2 GB.
+#: at 512² it was as fast on mission A (13.3 s against 12.6 s) but needed 2.2 GB against 0.2 GB.
 GRID_EXPLICIT_STATES = 262_144
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
 #: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. The crossover
-#: follows the product, not the side: at 128² the explicit engine was 1.6–2.8× faster on mission
-#: A (196,608 product states) and 0.6–1.1× on D (458,752); at 256² 0.7–1.0× on A (786,432) but
-#: 1.0–1.4× slower on D (1,835,008), and 2.6× slower on A at 512² (3.1 M).
-FAR_LOTS_PRODUCT_LIMIT = 1_000_000
+#: follows the product, not the side (first solves, explicit build included): at 256² the
+#: explicit engine was 1.2× faster on mission A (786,432 product states) and 1.0–1.6× on D
+#: (1,835,008); at 512² 1.5× slower on A (3.1 M) — and its memory grows with the product.
+FAR_LOTS_PRODUCT_LIMIT = 2_000_000
 #: The product (states × Büchi states) up to which such a grid goes to the explicit engine: a
 #: grid's reachable product is a fraction of the full one (each lane's lot), so its memory per full
 #: product state is below a JSON system's — at 256² missions A–F (0.79–3.7 M product states) took

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 
 import pytest
 
@@ -116,11 +117,15 @@ def test_a_grid_that_does_not_repeat_goes_to_the_explicit_engine_while_small():
     choice = choose(grid_encoding(far), d, "suffix", loaded=both)
     assert choice.engine == "explicit" and "lot pattern of period 128" in choice.reason
     far = grid_encoding(grid_spec(256, seed=0, period=256, density="0.00001"))
-    a = translate(specification(mission("A").formula, mission("A").pi)).num_states
-    assert far.num_states * a <= FAR_LOTS_PRODUCT_LIMIT < far.num_states * d
-    assert choose(far, a, "suffix", loaded=both).engine == "explicit"
-    over = choose(far, d, "suffix", loaded=both)
+    assert far.num_states * d <= FAR_LOTS_PRODUCT_LIMIT
+    assert choose(far, d, "suffix", loaded=both).engine == "explicit"
+    f = FAR_LOTS_PRODUCT_LIMIT // far.num_states + 1  # Büchi states that push its product past the limit
+    over = choose(far, f, "suffix", loaded=both)
     assert over.engine == "symbolic" and f"product states > {FAR_LOTS_PRODUCT_LIMIT:,}" in over.reason
+    a = translate(specification(mission("A").formula, mission("A").pi)).num_states
+    # 512² far lots as the benchmark builds them (grid_spec caps the period: the pattern is replaced)
+    far512 = replace(grid_spec(512, seed=0), period=512, pattern=((0, 0, 3, "gather"), (511, 511, 0, "upload")))
+    assert choose(grid_encoding(far512), a, "suffix", loaded=both).engine == "symbolic"
     # small: the start-up rule, as for an explicit system
     tiny = grid_encoding(grid_spec(16, seed=0, length_period=None))
     assert choose(tiny, d, "suffix", loaded=()).engine == "symbolic"
