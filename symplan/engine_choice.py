@@ -10,12 +10,12 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    ``GRID_EXPLICIT_STATES`` (256²) states and ``GRID_PRODUCT_LIMIT`` product states, or when its
    lengths repeat but its lot pattern is as large as the grid (one far gather lot and one far
    upload lot) and its product is at most ``FAR_LOTS_PRODUCT_LIMIT``. The build
-   (``symplan.systems.grid_ts``) is inside the solve: 0.01 s at 64², 0.1 s at 256². Without
+   (``symplan.systems.grid_ts``) is inside the solve: 0.01 s at 64², 0.2 s at 256². Without
    repetition the grid's BDDs grow with its size (a relation term per row and column, or per
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
-   engine 1.1–1.5× faster at 256² (missions A, B, D, F), as fast at 512² (A, 13.3 s against 12.6 s, with 2.2 GB
-   against 0.2 GB); far lots, the crossover between 2 and 3 million product states (the
+   engine 1.1–1.8× faster (two runs) at 256² (missions A, B, D, F), as fast at 512² (A, 13.3 s
+   against 12.6 s, with 2.2 GB against 0.2 GB); far lots, the crossover between 2 and 3 million product states (the
    constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
@@ -69,7 +69,7 @@ EXPLICIT_PRODUCT_LIMIT = 2_000_000
 #: engine's) outweighs its faster solve (rule 5).
 STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
-#: (rule 2): 256², where the explicit engine (the grid's build included) was still 1.1–1.5× faster;
+#: (rule 2): 256², where the explicit engine (the grid's build included) was 1.1–1.8× faster (two runs);
 #: at 512² it was as fast on mission A (13.3 s against 12.6 s) but needed 2.2 GB against 0.2 GB.
 GRID_EXPLICIT_STATES = 262_144
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
