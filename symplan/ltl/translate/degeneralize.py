@@ -22,7 +22,7 @@ from typing import Any, Callable, Sequence
 from ...errors import ResourceLimit
 
 from ...automata.limits import Work, too_many_states
-from ...automata.reduce import Graph, can_reach, sccs, scc_info
+from ...automata.reduce import Graph, scc_info, trim
 
 _SEARCH_BUDGET = 4000  # edges × marks beyond which the mark order is not searched
 _SEARCH_SHARE = 0.25  # of the work budget, beyond which ranking candidate orders stops
@@ -140,62 +140,79 @@ def drop_implied_marks(g: Graph) -> Graph:
     return g if len(keep) == g.num_marks else reorder_marks(g, keep)
 
 
-def _plain_size(
-    g: Graph, comp: list[int], good: list[bool], order: Sequence[int], enter: bool, max_states: int,
-    work: Work,
-) -> int:
-    """Return the number of useful states ``degeneralize`` would build for this order and policy.
+class _PlainSizes:
+    """Size the plain degeneralization of one trimmed ``g`` for many mark orders, cheaply.
 
-    The same construction as ``degeneralize`` on integers only (no labels), then the count of
-    states that reach an accepting cycle: the cheap score the search ranks candidates by.
-    Spends one step of ``work`` per edge visited.
+    The same construction as ``degeneralize`` on integers only (no labels): the cheap score
+    the search ranks candidates by. Every state it builds is useful, because ``g`` is trimmed:
+    a state in an accepting component can collect the marks in any order and come back to
+    the accepting level, and a state elsewhere reaches such a component; so the score is the
+    number of states built, with no search for accepting cycles. What does not depend on the
+    order (each edge's kind, the entry targets) is worked out once here.
     """
-    n = len(order)
-    table: dict[int, int] = {}  # only the mark sets on edges: there may be 2^n others
-    out: list[list[tuple[int, int]]] = [[] for _ in range(g.num_states)]
-    for s, _, m, d in g.edges:
-        if m not in table:
-            table[m] = sum(1 << i for i, k in enumerate(order) if m >> k & 1)
-        out[s].append((table[m], d))
-    work.spend(len(g.edges))
-    entry = n if enter else 0
-    index: dict[tuple[int, int], int] = {}
-    first_level: dict[int, int] = {}
-    order_: list[tuple[int, int]] = []
-    succ: list[list[int]] = []
 
-    def visit(s: int, level: int) -> int:
-        i = index.get((s, level))
-        if i is None:
-            i = index[(s, level)] = len(order_)
-            if i >= max_states:
-                raise too_many_states(max_states)
-            order_.append((s, level))
-            succ.append([])
-            first_level.setdefault(s, level)
-        return i
+    def __init__(self, g: Graph, max_states: int, work: Work):
+        comp, good = scc_info(g)
+        self.g, self.max_states, self.work = g, max_states, work
+        self.n = g.num_marks
+        self.good_initial = [(s, good[comp[s]]) for s in g.initial]
+        # Per state, its edges as (marks, target, kind): 0 into a component with no accepting
+        # cycle (level 0), 1 into another accepting component (its first level), 2 inside
+        # the component (the level counter moves).
+        self.out: list[list[tuple[int, int, int]]] = [[] for _ in range(g.num_states)]
+        for s, _, m, d in g.edges:
+            kind = 0 if not good[comp[d]] else 1 if comp[d] != comp[s] else 2
+            self.out[s].append((m, d, kind))
+        self.mark_sets = {m for _, _, m, _ in g.edges}
 
-    for s in g.initial:
-        visit(s, entry if good[comp[s]] else 0)
-    k = 0
-    while k < len(order_):
-        s, level = order_[k]
-        work.spend(len(out[s]))
-        for m, d in out[s]:
-            if not good[comp[d]]:
-                j = 0
-            elif comp[d] != comp[s]:
-                j = first_level.get(d, entry)
-            else:
-                j = _next_level(level, m, n)
-            succ[k].append(visit(d, j))
-        k += 1
-    ba_comp = sccs(len(order_), succ)
-    accepting_comp = {
-        ba_comp[i] for i, (_, level) in enumerate(order_)
-        if level == n and any(ba_comp[j] == ba_comp[i] for j in succ[i])
-    }
-    return len(can_reach(succ, (i for i in range(len(order_)) if ba_comp[i] in accepting_comp)))
+    def size(self, order: Sequence[int], enter: bool) -> int:
+        """Return the number of states ``degeneralize`` would build for this order and policy.
+
+        Spends one step of ``work`` per edge of ``g`` and per edge visited.
+        """
+        n, max_states, out = self.n, self.max_states, self.out
+        # Renamed mark sets, only those on edges (there may be 2^n others).
+        table = {m: sum(1 << i for i, k in enumerate(order) if m >> k & 1) for m in self.mark_sets}
+        self.work.spend(len(self.g.edges))
+        entry = n if enter else 0
+        levels = n + 1
+        seen = bytearray(self.g.num_states * levels)  # s * levels + level
+        first_level: dict[int, int] = {}
+        queue: list[tuple[int, int]] = []
+        step: dict[int, int] = {}  # level << n | renamed marks -> next level
+        for s, good in self.good_initial:
+            level = entry if good else 0
+            if not seen[s * levels + level]:
+                seen[s * levels + level] = 1
+                queue.append((s, level))
+                first_level.setdefault(s, level)
+        if len(queue) > max_states:
+            raise too_many_states(max_states)
+        k = 0
+        while k < len(queue):
+            s, level = queue[k]
+            edges = out[s]
+            self.work.spend(len(edges))
+            for m, d, kind in edges:
+                if kind == 0:
+                    j = 0
+                elif kind == 1:
+                    j = first_level.get(d, entry)
+                else:
+                    r = level << n | table[m]
+                    j = step.get(r, -1)
+                    if j < 0:
+                        j = step[r] = _next_level(level, table[m], n)
+                key = d * levels + j
+                if not seen[key]:
+                    if len(queue) >= max_states:
+                        raise too_many_states(max_states)
+                    seen[key] = 1
+                    queue.append((d, j))
+                    if d not in first_level:
+                        first_level[d] = j
+            k += 1
+        return len(queue)
 
 
 def _candidates(
@@ -208,11 +225,11 @@ def _candidates(
     ``work`` is used, so many marks never make it exponential.
     """
     n = g.num_marks
-    comp, good = scc_info(g)
+    sizer = _PlainSizes(g, max_states, work)
     natural = tuple(range(n))
 
     def size(order: Sequence[int], enter: bool = False) -> int:
-        return _plain_size(g, comp, good, order, enter, max_states, work)
+        return sizer.size(order, enter)
 
     def affordable() -> bool:
         return work.share(_SEARCH_SHARE)
@@ -257,7 +274,7 @@ def degeneralize_best(
         work = Work(max_states)
     if g.accepting is not None:
         return finish(g)
-    g = drop_implied_marks(g)
+    g = trim(drop_implied_marks(g))  # as built (trim keeps a trimmed g as it is): _PlainSizes needs it
     best = None
     seen = set()
     finished_edges = 0
