@@ -4,20 +4,21 @@ The rule reads only what is known before any planning (the system's kind and sta
 road grid's periods, the Büchi automaton's state count, the cost mode):
 
 1. cost ``average``                       → explicit (the only engine that plans it);
-2. a road grid encoding (``GridEncoding``) that does not repeat within its sides — its road
-   lengths drawn independently (``length_period`` None or at least the side) or its lot pattern
-   as large as the grid (one far gather lot and one far upload lot) — and of at most
-   ``GRID_EXPLICIT_STATES`` states → explicit, on the explicit system built from the grid
-   (``symplan.systems.grid.explicit_system``, counted in the solve). Without repetition the
-   grid's BDDs grow with its size (a relation term per row and column, or per lot) and the
-   symbolic engine's cost layers with the distance between lots: at 64² the explicit engine's
-   solve was 2.3–4.3× faster on aperiodic grids and 4–14× on far lots, and ``auto`` (build
-   included) took 0.2–1.2× the symbolic engine's time; at 128² the explicit solve alone was
-   0.8–3.4× as fast, but the build (0.38 s there) and first conversion take most of that back
-   (benchmarks/README.md);
+2. a road grid encoding (``GridEncoding``) that does not repeat within its sides → explicit,
+   on the explicit system built from the grid by numpy, when its road lengths are drawn
+   independently (``length_period`` None or at least the side) and it has at most
+   ``GRID_EXPLICIT_STATES`` (256²) states and ``GRID_PRODUCT_LIMIT`` product states, or when its
+   lengths repeat but its lot pattern is as large as the grid (one far gather lot and one far
+   upload lot) and its product is at most ``FAR_LOTS_PRODUCT_LIMIT``. The build
+   (``symplan.systems.grid_ts``) is inside the solve: 0.01 s at 64², 0.2 s at 256². Without
+   repetition the grid's BDDs grow with its size (a relation term per row and column, or per
+   lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
+   solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
+   engine 1.1–1.8× faster (two runs) at 256² (missions A, B, D, F), as fast at 512² (A, 13.3 s
+   against 12.6 s, with 2.2 GB against 0.2 GB); far lots, the crossover between 2 and 3 million product states (the
+   constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
-   → symbolic: the symbolic engine was 2.9–4.9× faster on periodic grids of 64², 65–94× at 256²,
-   and within 0.7–1.3× of the explicit one (build not counted) on aperiodic grids from 128²;
+   → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
    product (states × Büchi states, an upper bound on the reachable part) exceeds
    ``EXPLICIT_PRODUCT_LIMIT``; then symbolic. On explicit systems the explicit engine was the
@@ -52,8 +53,8 @@ if TYPE_CHECKING:
     from .systems.grid import GridSpec
     from .systems.ts import WeightedTS
 
-__all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT",
-           "GRID_EXPLICIT_STATES", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
+__all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES",
+           "FAR_LOTS_PRODUCT_LIMIT", "GRID_PRODUCT_LIMIT", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
 
 AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.
@@ -67,9 +68,22 @@ EXPLICIT_PRODUCT_LIMIT = 2_000_000
 #: Product states up to which the explicit engine's import (~0.4 s CPU more than the symbolic
 #: engine's) outweighs its faster solve (rule 5).
 STARTUP_PRODUCT = 10_000
-#: States up to which a road grid that does not repeat goes to the explicit engine (rule 2):
-#: 64², the largest size measured where the explicit engine, build included, was the faster one.
-GRID_EXPLICIT_STATES = 16_384
+#: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
+#: (rule 2): 256², where the explicit engine (the grid's build included) was 1.1–1.8× faster (two runs);
+#: at 512² it was as fast on mission A (13.3 s against 12.6 s) but needed 2.2 GB against 0.2 GB.
+GRID_EXPLICIT_STATES = 262_144
+#: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
+#: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. The crossover
+#: follows the product, not the side (first solves, explicit build included): at 256² the
+#: explicit engine was 1.2× faster on mission A (786,432 product states) and 1.0–1.6× on D
+#: (1,835,008); at 512² 1.5× slower on A (3.1 M) — and its memory grows with the product.
+FAR_LOTS_PRODUCT_LIMIT = 2_000_000
+#: The product (states × Büchi states) up to which such a grid goes to the explicit engine: a
+#: grid's reachable product is a fraction of the full one (each lane's lot), so its memory per full
+#: product state is below a JSON system's — at 256² missions A–F (0.79–3.7 M product states) took
+#: 0.75–0.91 GB, and mission F there was 1.4× faster explicit. This bound admits 256² with up to 15
+#: Büchi states (at most ~1 GB by those numbers).
+GRID_PRODUCT_LIMIT = 4_000_000
 
 
 @dataclass(frozen=True)
@@ -96,13 +110,17 @@ def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | 
         if spec is None or grid_repeats(spec):
             return Choice("symbolic", f"structured encoding {type(system).__name__}")
         grid = f"road grid {spec.n}×{spec.m} that does not repeat ({_why_not_repeating(spec)})"
-        product = system.num_states * buchi_states
-        if system.num_states > GRID_EXPLICIT_STATES or product > EXPLICIT_PRODUCT_LIMIT:
-            return Choice("symbolic", f"{grid}, {system.num_states:,} states > {GRID_EXPLICIT_STATES:,}")
+        states, product = system.num_states, system.num_states * buchi_states
+        irregular = _lengths_irregular(spec)
+        if irregular and states > GRID_EXPLICIT_STATES:
+            return Choice("symbolic", f"{grid}, {states:,} states > {GRID_EXPLICIT_STATES:,}")
+        most = GRID_PRODUCT_LIMIT if irregular else FAR_LOTS_PRODUCT_LIMIT
+        if product > most:
+            return Choice("symbolic", f"{grid}, {product:,} product states > {most:,}")
         if product <= STARTUP_PRODUCT and "explicit" not in loaded:  # ... unless it is small and aperiodic
             return Choice("symbolic", f"{grid}, {product:,} product states <= {STARTUP_PRODUCT:,}: "
                                       "the symbolic engine starts faster")
-        return Choice("explicit", f"{grid}, {system.num_states:,} states <= {GRID_EXPLICIT_STATES:,}: "
+        return Choice("explicit", f"{grid}, {product:,} product states <= {most:,}: "
                                   "explicit system built from the grid")
     product = system.num_states * buchi_states
     if product > EXPLICIT_PRODUCT_LIMIT:
@@ -131,11 +149,15 @@ def grid_repeats(spec: GridSpec) -> bool:
     return spec.length_period is not None and spec.length_period < side and spec.period < side
 
 
+def _lengths_irregular(spec: GridSpec) -> bool:
+    """Whether the road lengths of ``spec`` do not repeat within its longer side."""
+    return spec.length_period is None or spec.length_period >= max(spec.n, spec.m)
+
+
 def _why_not_repeating(spec: GridSpec) -> str:
-    side = max(spec.n, spec.m)
-    if spec.length_period is None or spec.length_period >= side:
+    if _lengths_irregular(spec):
         return "road lengths drawn independently"
-    return f"lot pattern of period {spec.period} >= side {side}"
+    return f"lot pattern of period {spec.period} >= side {max(spec.n, spec.m)}"
 
 
 def explicit_form(system: Any) -> WeightedTS:
@@ -147,9 +169,9 @@ def explicit_form(system: Any) -> WeightedTS:
     spec = _grid_spec(system)
     if spec is None:
         raise ModelError(f"the explicit engine cannot plan a {type(system).__name__}")
-    from .systems.grid import explicit_system
+    from .systems.grid_ts import grid_ts  # numpy arrays from the spec: no Python object per state
 
-    return explicit_system(spec)
+    return grid_ts(spec)
 
 
 def solve(system: Any, automaton: Buchi, pi: Formula, cost: str = "suffix", **options: Any) -> Lasso:
