@@ -3,9 +3,10 @@
 360 instances: 240 random Büchi automata and 120 random LTL formulas (translated), each in all
 three cost modes. Every symbolic lasso is checked by ``symplan.verify`` (the formula by lasso
 semantics, or the automaton's acceptance) and by the oracle's independent recomputation. The
-``cudd`` backend runs every instance, ``autoref`` every fifth, and the ``seg`` decision procedure
-(instead of ``pairs``) every fourth; ``engine="auto"``'s choice every instance; the explicit
-engine by its pair table and by its fixpoint procedure (``procedure``) every instance. A failure message
+``cudd`` backend runs every instance, ``autoref`` every fifth, the ``seg`` decision procedure
+(instead of ``pairs``) every fourth and the ``counter`` one every second; ``engine="auto"``'s
+choice every instance; the explicit engine by its pair table and by its fixpoint procedure
+(``procedure``) every instance. A failure message
 names the seed.
 """
 
@@ -65,6 +66,7 @@ def test_symbolic_matches_explicit_and_verifies(block):
         system, automaton, pi, formula = case
         brute = brute_force_costs(system, automaton, pi, 5) if seed % 3 == 0 else None
         backends = [("cudd", "pairs")] + [("autoref", "pairs")] * (seed % 5 == 0) + [("cudd", "seg")] * (seed % 4 == 1)
+        backends += [("cudd", "counter")] * (seed % 2 == 0)
         for mode in ("suffix", "run", "lex"):
             ref = solve_or_none(explicit_solve, system, automaton, pi, mode, procedure="pairs")
             # the explicit engine's other decision procedure: the same optimum, its own run

@@ -31,6 +31,8 @@ from ..errors import Infeasible, ModelError
 from ..ltl.syntax import Formula
 from ..result import MAX_GAP_MODES, Lasso
 from ..systems.ts import WeightedTS
+from .counter import Handover, prefers_counter
+from .counter import plan as counter_plan
 from .encoding import ExplicitEncoding, SystemEncoding
 from .fixpoints import ForwardSearch, backward_rings, fair_segment_states, fair_states
 from .layout import Layout
@@ -38,16 +40,16 @@ from .manager import Manager, resource_guard
 from .product import Product
 from .segments import BoundedSegments, PairTable, SegmentGraph
 from .threshold import least_integer_threshold, least_threshold
-from .witness import (CheapestPaths, State, cheapest_path, expand_segment, fair_cycle, lasso_costs, pick_state,
+from .witness import (State, expand_segment, fair_cycle, lasso_costs, nearest_state, pick_state, ring_path,
                       segment_path)
 
 __all__ = ["solve", "METHODS"]
 
-METHODS = ("pairs", "seg")
+METHODS = ("pairs", "seg", "counter")
 
 
 def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
-          backend: str | None = None, reordering: bool | None = None, method: str = "pairs",
+          backend: str | None = None, reordering: bool | None = None, method: str | None = None,
           max_memory: int | None = None, count_reachable: bool = False) -> Lasso:
     """Return an optimal run of ``system`` accepted by ``automaton`` for cost mode ``cost``.
 
@@ -63,9 +65,13 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
     cost : ``suffix`` (C), ``run`` (C′) or ``lex`` (C′ among the C-optimal runs).
     backend : ``"cudd"`` or ``"autoref"``; default ``dd.cudd`` when it imports.
     reordering : dynamic variable reordering (default off; reported in ``stats``).
-    method : the decision procedure: ``"pairs"`` (one multi-source segment table,
-        bisection over its costs; fastest) or ``"seg"`` (a bounded backward search per fixpoint
-        step, no source bits; least memory).
+    method : the decision procedure: ``"pairs"`` (one multi-source segment table, bisection
+        over its costs), ``"seg"`` (a bounded backward search per fixpoint step, no source bits;
+        least memory) or ``"counter"`` (the cost since the last π-visit as counter bits, one
+        Büchi fixpoint per probe; no segments). Default: the rule of ``counter.prefers_counter``
+        — ``counter`` when the relation is irregular (relation nodes ≥ 10 × state bits²:
+        aperiodic grids, unstructured systems), handing over to ``pairs`` after 16 failing
+        probes; ``pairs`` otherwise (structured encodings, large optima).
     max_memory : CUDD's memory ceiling in bytes (default 2 GiB); beyond it ``ResourceLimit``.
     count_reachable : also compute the whole reachable product and report its size in
         ``Lasso.reachable_states`` (else ``None``: the plan never needs that set, and on large
@@ -77,7 +83,7 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
         raise ModelError("the symbolic engine does not plan cost average; use the explicit engine")
     if cost not in MAX_GAP_MODES:
         raise ValueError(f"unknown cost mode {cost!r}; choose one of {', '.join(MAX_GAP_MODES)}")
-    if method not in METHODS:
+    if method is not None and method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
     if isinstance(system, WeightedTS):
         encoding: SystemEncoding = ExplicitEncoding(system)
@@ -97,14 +103,18 @@ class _Solver:
 
     table: PairTable | None
 
-    def __init__(self, encoding: SystemEncoding, automaton: Buchi, pi: Formula, cost: str, method: str,
+    def __init__(self, encoding: SystemEncoding, automaton: Buchi, pi: Formula, cost: str, method: str | None,
                  backend: str | None, reordering: bool | None, max_memory: int | None) -> None:
-        self.encoding, self.automaton, self.cost, self.method = encoding, automaton, cost, method
+        self.encoding, self.automaton, self.cost = encoding, automaton, cost
         self.clock = time.perf_counter()
         self.mgr = Manager(backend, reordering, max_memory, size_hint=encoding.num_states * automaton.num_states)
         self.layout = Layout(self.mgr.bdd, encoding.fields, automaton.num_states, bit_order=encoding.bit_order,
                              sources=encoding.source_placement)
         self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
+        #: the procedure, and how it was chosen: ``given``, or by the default rule (``rule``)
+        self.method_rule = "given" if method is not None else "rule"
+        self.method = method if method is not None else (
+            "counter" if prefers_counter(self.p.relation_nodes, self.layout.state_bits) else "pairs")
         self._lap("encode")
 
     def _lap(self, phase: str) -> None:
@@ -134,17 +144,26 @@ class _Solver:
         self._lap("reach")
         s = self.s = p.pi & fair
         self.fair = fair
+        lower = 0  # every threshold below is known to fail
+        if self.method == "counter":  # no segments: a cost counter reset at π (counter.py)
+            self.table = None
+            first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
+            try:
+                prefix, suffix, want = counter_plan(p, self.cost, fair, reach, first, self._upper(), self._lap,
+                                                    handover=self.method_rule == "rule")
+                self._lap("witness")
+                return self._finish(prefix, suffix, want, None, count_reachable)
+            except Handover as h:  # the rule's counter search met a large optimum
+                self.method, lower = "pairs", h.lower
         if self.method == "pairs":
             self.table = PairTable(p, s, fair)
             search = partial(least_threshold, self.table)
         else:
             self.table = None
             segments = self.segments = BoundedSegments(p, s, fair)
-            # a minimum-cost segment visits each valid product state at most once
-            upper = max(1, mgr.count(p.valid, self.layout.state_bits)) * max(p.weights)
-            search = partial(least_integer_threshold, segments, upper=upper)
+            search = partial(least_integer_threshold, segments, upper=self._upper())
         # First π-visits (the transient counts for run and lex), explored only as far as asked.
-        first = ForwardSearch(p, p.initial, stop=p.pi)
+        first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
 
         def fair_cycle_exists(g: Any, warm: Any) -> Any:
             # a fair cycle of segments ≤ τ that a run can reach (the fixpoint ran on valid states)
@@ -152,23 +171,23 @@ class _Solver:
             return w if reach.meet(w) != mgr.false else None
 
         if self.cost == "suffix":
-            tau, _, w = search(fair_cycle_exists, lower=0)
+            tau, _, w = search(fair_cycle_exists, lower=lower)
             self._lap("threshold")
             table, (g,) = self._graphs(w, tau)
             prefix, suffix = self._suffix_witness(table, g, w)
-            want: tuple[int | None, int | None] = (tau, None)
+            want = (tau, None)
         elif self.cost == "run":
             def holds(g: Any, warm: Any) -> Any:
                 w = fair_segment_states(g, s if warm is None else warm[0])
                 return (w, hit) if (hit := first.meet(w)) != mgr.false else None
 
-            b, _, (w, hit) = search(holds, lower=0)
+            b, _, (w, hit) = search(holds, lower=lower)
             self._lap("threshold")
             table, (g,) = self._graphs(w, b)
             prefix, suffix = self._compose(table, [pick_state(p, hit & s)], b, g, w)
             want = (None, b)
         else:
-            tau, _, w_star = search(fair_cycle_exists, lower=0)
+            tau, _, w_star = search(fair_cycle_exists, lower=lower)
 
             def reaches(g: Any, warm: Any) -> Any:
                 rings = backward_rings(g, w_star, s)
@@ -181,9 +200,20 @@ class _Solver:
             prefix, suffix = self._lex_witness(table, g_b, rings, hit, g_star, w_star)
             want = (tau, b)
         self._lap("witness")
+        return self._finish(prefix, suffix, want, table, count_reachable)
+
+    def _upper(self) -> int:
+        """Return a bound on the optimum: a minimum-cost segment visits each valid product state at most once."""
+        p = self.p
+        return max(1, self.mgr.count(p.valid, self.layout.state_bits)) * max(p.weights)
+
+    def _finish(self, prefix: list[State], suffix: list[State], want: tuple[int | None, int | None],
+                table: PairTable | None, count_reachable: bool) -> Lasso:
+        """Check the witness's costs against the thresholds found and return the run."""
+        p, mgr = self.p, self.mgr
         reachable = None
         if count_reachable:
-            reachable = mgr.count(reach.all() & ~p.silent, self.layout.state_bits)
+            reachable = mgr.count(self.forward.all() & ~p.silent, self.layout.state_bits)
             self._lap("count_reachable")
         c, c_run = lasso_costs(p, prefix, suffix)
         if (want[0] is not None and c != want[0]) or (want[1] is not None and c_run != want[1]):
@@ -211,11 +241,11 @@ class _Solver:
     # -- witnesses ------------------------------------------------------------------------
     def _suffix_witness(self, table: PairTable, g: SegmentGraph, w: Any) -> tuple[list[State], list[State]]:
         p, mgr = self.p, self.mgr
-        # The cycle is sought near the first fixpoint state the run can reach, then the prefix to it.
-        paths = CheapestPaths(p, p.initial, mgr.true)
-        near = paths.to(w)[-1]
+        # The cycle is sought near the first fixpoint state the run can reach, then the prefix to it
+        # (C ignores the prefix: fewest steps, through the rings the probes already searched).
+        near = nearest_state(p, self.forward, w)
         cycle = self._concrete_cycle(table, g, fair_cycle(g, w, p, near))
-        path = paths.to(_union(mgr, [p.layout.cube(x) for x in cycle]))
+        path = ring_path(p, self.forward, _union(mgr, [p.layout.cube(x) for x in cycle]))
         k = cycle.index(path[-1])
         return path[:-1], cycle[k:] + cycle[:k]
 
@@ -237,7 +267,7 @@ class _Solver:
         s_cycle = fair_cycle(g, w, p, start)
         s_path = segment_path(g, p, start, _union(mgr, [lay.cube(x) for x in s_cycle]), w)
         cycle = self._concrete_cycle(table, g, s_cycle)
-        first = cheapest_path(p, p.initial, lay.cube(lead[0]), ~p.pi)
+        first = ring_path(p, self.first, lay.cube(lead[0]))  # the time before the first π-visit is free
         states = first[:-1]
         for a, b in zip(lead, lead[1:]):
             states += expand_segment(table, a, b, False, tau_lead)[:-1]
@@ -255,7 +285,7 @@ class _Solver:
         return states
 
     # -- result ---------------------------------------------------------------------------
-    def _lasso(self, prefix: list[State], suffix: list[State], c: int, c_run: int, table: PairTable,
+    def _lasso(self, prefix: list[State], suffix: list[State], c: int, c_run: int, table: PairTable | None,
                reachable: int | None) -> Lasso:
         lay, enc, mgr = self.layout, self.encoding, self.mgr
         index = [enc.state_index(lay.system_values(x)) for x in prefix + suffix]
@@ -266,6 +296,7 @@ class _Solver:
             "backend": mgr.backend,
             "reordering": mgr.reordering,
             "method": self.method,
+            "method_rule": self.method_rule,
             "numbering": getattr(enc, "numbering", None),  # an ExplicitEncoding's state codes
             "sources": lay.sources,
             "bounded_searches": self.segments.searches if self.method == "seg" else 0,
@@ -280,8 +311,8 @@ class _Solver:
             "fixpoint_iterations": counters.fixpoint_iterations,
             "image_ops": counters.image_ops,
             "image_ops_per_phase": dict(counters.phase_images),
-            "cost_layers": table.layer_count,
-            "segment_costs": len(table.costs),
+            "cost_layers": table.layer_count if table is not None else 0,
+            "segment_costs": len(table.costs) if table is not None else 0,
             "seconds": dict(counters.seconds),
             "reachable_system_states": self.system_reachable,
         }

@@ -1,0 +1,440 @@
+"""The ``counter`` decision procedure: the cost since the last π-visit as bits of the state, reset at π.
+
+For a threshold τ the product is extended by a counter k ∈ 0..τ. An edge v → v' of weight w leads
+from (v, k) to (v', 0) when v' satisfies π and to (v', k + w) otherwise, and exists only while
+k + w ≤ τ. Started at a π-state with k = 0, a path of this *counter graph* is a product path whose
+every gap between π-visits is at most τ, and since weights are positive an infinite one visits π
+every τ time units at most. So
+
+    W(τ)  = the counter states with a path visiting F infinitely often (one Büchi fixpoint,
+            ``fixpoints.fair_states`` with the single condition F), and
+    W(τ) ∩ {k = 0} ∩ S = the S-states with a fair cycle of segments ≤ τ (the pair table's W(τ)).
+
+No source bits and no table: each probe builds its relation (the partitions with the counter's
+bits beside them, below every other bit; the part that does not depend on τ is built once) and
+runs one fixpoint over the counter states a path from a π-state reaches (``ExactCosts``). It pays
+where the pair table's items — pairs of a source and a state — are large BDDs while the optimum
+is small (aperiodic road grids: the table's source bits double the variables the irregular
+lengths already make expensive), and loses where the optimum is large (far lots: each probe
+walks ~τ rings, and the integer search probes many times where the table probes its few arrival
+costs).
+
+Each probe looks near the initial states first: W(τ) inside the *ball* of the states the initial
+ones reach in 16, then 64, then 256 steps (the reachability search the probes share, grown that
+far), and only then among all fair states. A fair cycle inside a ball is one of the whole graph,
+so the answer stays exact; a ball is a small BDD (a diamond of a grid), so where the optimum's
+cycles are common the probe that holds costs a fraction of the global fixpoint (measured 0.2 s
+against 6.5 s on a 512×512 aperiodic grid, mission D at its optimum). A probe that fails pays
+its balls and then the global fixpoint, so the search (``CounterSearch.least``) first climbs
+inside the balls only — thresholds growing by a quarter, at least 1 — until a ball holds, then
+walks down from there asking every stage: the first failure below proves the optimum, and is
+the only global probe that fails.
+
+The witness comes from the counter graph itself (``lasso_in``): a fewest-step path from a start
+to the nearest F-state of W(τ), then back to it inside W(τ) — onion rings, no segment expansion.
+The cost modes use it as the pair-table search does (``solve``):
+
+    suffix  least τ with a reachable state of W(τ)
+    run     least τ with a first π-visit in W(τ) (at k = 0; the time before it is free)
+    lex     τ* for C, then the least b ≥ τ* such that a first π-visit reaches, in the counter
+            graph of b, a π-state of W(τ*) at k = 0 (there the two counters agree)
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Iterator
+
+from ..errors import Infeasible
+from .bitvec import Vec, bits_for
+from .fixpoints import ForwardSearch, backward_rings, fair_states
+from .product import Product
+from .threshold import bisect_threshold, least_integer_threshold
+from .witness import State, nearest_state, ring_path
+
+__all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "prefers_counter", "RADII",
+           "HANDOVER_PROBES", "IRREGULAR"]
+
+#: the balls' radii in steps (module docstring), then every fair state
+RADII = (16, 64, 256)
+
+#: the rule's threshold on relation nodes per squared state bit (``prefers_counter``)
+IRREGULAR = 10
+#: the counter's least width in bits (``CounterGraph``)
+MIN_COUNTER_BITS = 4
+#: failing probes after which the rule's counter search hands over to the pair table
+HANDOVER_PROBES = 16
+
+
+def prefers_counter(relation_nodes: int, state_bits: int) -> bool:
+    """Tell whether the default rule runs the counter procedure: the relation is irregular.
+
+    Relation nodes per squared state bit separate the measured families cleanly: 2.4–4.3 on
+    road grids whose lengths repeat and on far lots (the pair table's source bits share the
+    arithmetic structure; the pair table was 2–5× faster there), 18–102 on aperiodic grids and
+    65–316 on unstructured systems (the counter was 1.1–6× faster). The counter's cost grows
+    with the optimum, so the rule's search hands over to the pair table (``Handover``) after
+    ``HANDOVER_PROBES`` failing probes (thresholds past ~40 least weights).
+    """
+    return relation_nodes >= IRREGULAR * state_bits * state_bits
+
+
+class Handover(Exception):
+    """The rule's counter search gives up: the pair table should search from ``lower`` (every τ below fails)."""
+
+    def __init__(self, lower: int):
+        super().__init__(lower)
+        self.lower = lower
+
+
+#: a counter-graph state: the product state and the counter's value
+CState = tuple[State, int]
+
+
+class CounterGraph:
+    """The counter graph of threshold ``tau`` (module docstring): ``pre``, ``post``, its states' cubes."""
+
+    def __init__(self, p: Product, tau: int, parts: CounterParts):
+        self.p, self.mgr, self.tau = p, p.mgr, tau
+        lay, mgr = p.layout, p.mgr
+        # at least 4 bits: the probes up to τ = 15 share one counter width, so ``CounterParts``
+        # builds its τ-independent relation once, not at τ = 2, 4 and 8 again
+        self.k, self.k1 = k, k1 = lay.counter(max(MIN_COUNTER_BITS, bits_for(tau + 1)))
+        # Only an edge into π needs τ in the relation (k + w ≤ τ before the reset); an edge off π
+        # sets k' = k + w whatever τ, and the domain (k ≤ τ), which every image is cut to, bounds it.
+        reset = mgr.false
+        for w, r in parts.into_pi.items():
+            if w <= tau:
+                reset |= r & k.le_const(tau - w)
+        # two relations, imaged one after the other: their union would cost an operation over
+        # the whole shared part per threshold (0.6–1.1 s each at 1024², aperiodic, measured)
+        self.advance = parts.advance(k, k1)
+        self.reset = reset & k1.eq_const(0)
+        self.zero = k.eq_const(0)
+        #: the domain per stage of ``CounterSearch.staged`` (a stage's region is the same for every τ)
+        self.domains: dict[int, Any] = {}
+        self.cur_vars = tuple(lay.cur_vars) + k.bits
+        self.nxt_vars = tuple(lay.nxt_vars) + k1.bits
+        self.cur_to_nxt = {**lay.cur_to_nxt, **dict(zip(k.bits, k1.bits))}
+        self.nxt_to_cur = {b: a for a, b in self.cur_to_nxt.items()}
+
+    def pre(self, x: Any) -> Any:
+        mgr, y = self.mgr, self.mgr.let(self.cur_to_nxt, x)
+        return mgr.and_exists(y, self.advance, self.nxt_vars) | mgr.and_exists(y, self.reset, self.nxt_vars)
+
+    def post(self, x: Any) -> Any:
+        mgr = self.mgr
+        y = mgr.and_exists(x, self.advance, self.cur_vars) | mgr.and_exists(x, self.reset, self.cur_vars)
+        return mgr.let(self.nxt_to_cur, y)
+
+    def cube(self, state: CState) -> Any:
+        return self.p.layout.cube(state[0]) & self.k.eq_const(state[1])
+
+    def pick(self, u: Any) -> CState:
+        a = self.mgr.pick(u, self.cur_vars)
+        value = 0
+        for b in self.k.bits:
+            value = (value << 1) | int(bool(a[b]))
+        return self.p.layout.decode(a), value
+
+    def s_states(self, u: Any) -> Any:
+        """Return the π-states of ``u`` at k = 0, as product states."""
+        return self.mgr.exist(self.k.bits, u & self.p.pi & self.zero)
+
+    def domain(self, layers: list[Any]) -> Any:
+        """Return the counter states {(v, c) : v ∈ layers[c], c ≤ τ} (``ExactCosts``' layers, π-states at 0)."""
+        k = self.k
+        u = layers[0] & self.zero
+        for c in range(1, self.tau + 1):
+            if layers[c] != self.mgr.false:
+                u |= layers[c] & k.eq_const(c)
+        return u
+
+    def fair(self, domain: Any, warm: Any = None) -> Any:
+        """Return W(τ) inside ``domain``, iterating from ``warm`` (a larger threshold's W there) when given."""
+        return fair_states(self, domain if warm is None else warm & domain, [self.p.accepting])
+
+
+class CounterParts:
+    """The parts of the counter graphs that do not depend on τ, built once (per counter width)."""
+
+    def __init__(self, p: Product):
+        self.p = p
+        pi_next = p.mgr.let(p.layout.cur_to_nxt, p.pi)
+        #: per weight, the edges into π (reset k) and the others (advance k by the weight)
+        self.into_pi = {w: r & pi_next for w, r in p.parts.items()}
+        self.off_pi = {w: r & ~pi_next for w, r in p.parts.items()}
+        self._advance: dict[int, Any] = {}
+
+    def advance(self, k: Vec, k1: Vec) -> Any:
+        """Return ∪_w (edges of weight w off π) ∧ k' = k + w, over counters as wide as ``k``."""
+        u = self._advance.get(k.width)
+        if u is None:
+            u = self.p.mgr.false
+            for w, r in self.off_pi.items():
+                u |= r & k1.eq_plus(k, w)
+            self._advance[k.width] = u
+        return u
+
+
+class ExactCosts:
+    """The states of ``region`` that a path from a π-state reaches, off π after its start, at cost exactly c.
+
+    Layer 0 is the π-states; layer c the union over weights w of layer c − w's successors by
+    weight w, off π. They are the counter states a run can be in — every run the procedure asks
+    about starts at a π-state with k = 0 (a first π-visit, a segment's start) — and they do not
+    depend on τ, so the probes share them, each adding only the layers up to its own τ. The
+    fixpoints over them instead of every code with k ≤ τ ran 1.6–2.6× faster (512×512
+    aperiodic grid, mission D, τ = 3 and 4); each layer images product sets without counter
+    bits, one image per weight.
+    """
+
+    def __init__(self, p: Product, region: Any):
+        self.p, self.region = p, region
+        self.layers = [region & p.pi]
+
+    def upto(self, tau: int) -> list[Any]:
+        """Return the layers 0..τ."""
+        p, mgr = self.p, self.p.mgr
+        while len(self.layers) <= tau:
+            c = len(self.layers)
+            mgr.counters.fixpoint_iterations += 1
+            u = mgr.false
+            for w, r in p.parts.items():
+                if w <= c and self.layers[c - w] != mgr.false:
+                    u |= p.post(self.layers[c - w], r)
+            self.layers.append(u & self.region & ~p.pi)
+        return self.layers[:tau + 1]
+
+
+#: a probe's question: (graph, its domain over a stage's region, warm start or None) -> its data
+#: (first item: the W found) or None
+StagePredicate = Callable[[CounterGraph, Any, Any], Any]
+
+
+class CounterSearch:
+    """The counter graphs per threshold, for ``least_integer_threshold`` (kept: the lex witness revisits τ*)."""
+
+    def __init__(self, p: Product, fair: Any, reach: ForwardSearch):
+        self.product, self.mgr, self.fair, self.reach = p, p.mgr, fair, reach
+        self.graphs: dict[int, CounterGraph] = {}
+        self.parts = CounterParts(p)
+        #: the balls of RADII built so far (fair states only), and the rings they hold
+        self.balls: list[Any] = []
+        #: per stage (the balls, then every fair state), its exact-cost layers
+        self.costs: list[ExactCosts] = []
+        self.ball_rings: list[Any] = []
+
+    def graph(self, tau: int) -> CounterGraph:
+        g = self.graphs.get(tau)
+        if g is None:
+            g = self.graphs[tau] = CounterGraph(self.product, tau, self.parts)
+        return g
+
+    def staged(self, question: StagePredicate) -> Callable[..., Any]:
+        """Return the predicate that asks ``question`` in each ball, then among all fair states (module docstring).
+
+        Its data is (stage, the question's data); a warm start (a larger threshold's data) is used
+        by the stages up to its own, whose regions hold its W. With ``balls_only`` the last stage
+        is skipped unless a ball already holds every reachable state; ``exact`` then says whether
+        a ``None`` answer is final.
+        """
+        def holds(g: CounterGraph, warm: Any, balls_only: bool = False) -> Any:
+            self.exact = False
+            for stage, region in enumerate(self._regions()):
+                if balls_only and stage == len(RADII):
+                    return None
+                if stage == len(self.costs):
+                    self.costs.append(ExactCosts(self.product, region))
+                if g.domains.get(stage) is None:
+                    g.domains[stage] = g.domain(self.costs[stage].upto(g.tau))
+                data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
+                if data is not None:
+                    return stage, data
+            self.exact = True
+            return None
+        return holds
+
+    def _regions(self) -> Iterator[Any]:
+        for stage, radius in enumerate(RADII):
+            if stage == len(self.balls):
+                self.reach.grow_to(radius)
+                ball = self.balls[-1] if self.balls else self.mgr.false
+                for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
+                    ball |= ring
+                self.ball_rings = self.reach.rings[:radius + 1]
+                self.balls.append(self.fair & ball)
+            yield self.balls[stage]
+            if len(self.reach.rings) <= radius + 1 and self.reach.complete:
+                return  # the ball holds every reachable state: the answer is final
+        yield self.fair
+
+    def least(self, question: StagePredicate, lower: int, upper: int, handover: int | None) -> tuple[int, Any, Any]:
+        """Return ``(τ, graph, data)`` for the least τ ≥ ``lower`` where ``question`` holds.
+
+        Upward, the probes ask inside the balls only (cheap whether they hold or not) until one
+        holds: an upper bound. Downward from it, each probe asks every stage, and the first that
+        fails proves the optimum — one global probe below the optimum instead of one per
+        threshold tried (1024×1024 aperiodic grid, mission D: τ = 1, 2, 3 took 0.3, 1.7 and 4.1
+        s globally). When no ball holds within ``HANDOVER_PROBES`` probes, ``Handover(handover)``
+        if ``handover`` is given, else the staged search upward (``least_integer_threshold``).
+        """
+        holds = self.staged(question)
+        counters = self.mgr.counters
+        tau = max(lower, min(self.product.weights, default=1), 1)
+        failed = tau - 1  # every threshold ≤ failed fails
+        for _ in range(HANDOVER_PROBES):
+            counters.probes += 1
+            g = self.graph(tau)
+            data = holds(g, None, balls_only=True)
+            if data is not None:
+                break
+            if self.exact:
+                failed = tau
+            if tau >= upper:
+                if self.exact:
+                    raise Infeasible()
+                break
+            tau = min(tau + max(1, tau // 4), upper)
+        else:
+            data = None
+        if data is None:
+            if handover is not None:
+                raise Handover(handover if handover >= 0 else failed + 1)
+            tau, g, data = least_integer_threshold(self, holds, lower=failed + 1, upper=upper,
+                                                   grow=lambda t: t + t // 4)
+            return tau, g, data[1]
+        if tau - failed > 4:  # a ball held far above the last failure: bisect down to it
+            tau, g, data = bisect_threshold(failed, tau, g, data, self.graph, holds, counters)
+            return tau, g, data[1]
+        while tau - 1 > failed:
+            counters.probes += 1
+            below = self.graph(tau - 1)
+            lower_data = holds(below, data)
+            if lower_data is None:
+                break
+            tau, g, data = tau - 1, below, lower_data
+        return tau, g, data[1]
+
+
+def _path(g: CounterGraph, start: CState, targets: Any, region: Any) -> list[CState]:
+    """Return a fewest-step path of ``g`` inside ``region`` from ``start`` into ``targets``."""
+    mgr = g.mgr
+    rings = [g.cube(start)]
+    seen = rings[0]
+    while rings[-1] & targets == mgr.false:
+        mgr.counters.fixpoint_iterations += 1
+        ring = g.post(rings[-1]) & region & ~seen
+        if ring == mgr.false:
+            raise RuntimeError("internal error: a counter-graph target is not reachable")
+        rings.append(ring)
+        seen |= ring
+    path = [g.pick(rings[-1] & targets)]
+    for j in range(len(rings) - 2, -1, -1):
+        path.append(g.pick(rings[j] & g.pre(g.cube(path[-1]))))
+    return path[::-1]
+
+
+def lasso_in(g: CounterGraph, region: Any, start: CState) -> tuple[list[CState], list[CState]]:
+    """Return (lead, cycle): a path from ``start`` to ``cycle[0]`` (that state left out) and a cycle through F.
+
+    ``region`` must hold ``start`` and give each of its states a path inside it visiting F
+    infinitely often (W(τ) does). The cycle's first state is accepting; its closing edge back to
+    it is left out. When the F-state reached is not on a cycle inside the region, the region
+    shrinks to what its successors reach (a fair path of theirs stays there) and the search goes on.
+    """
+    mgr, acc = g.mgr, g.p.accepting
+    lead: list[CState] = [start]
+    while True:
+        lead += _path(g, lead[-1], region & acc, region)[1:]
+        u = lead[-1]
+        u_cube = g.cube(u)
+        rings = [g.post(u_cube) & region]
+        seen = rings[0]
+        while seen & u_cube == mgr.false and rings[-1] != mgr.false:
+            mgr.counters.fixpoint_iterations += 1
+            ring = g.post(rings[-1]) & region & ~seen
+            rings.append(ring)
+            seen |= ring
+        if seen & u_cube != mgr.false:
+            k = next(i for i, r in enumerate(rings) if r & u_cube != mgr.false)
+            back = [u]
+            for j in range(k - 1, -1, -1):
+                back.append(g.pick(rings[j] & g.pre(g.cube(back[-1]))))
+            return lead[:-1], [u] + back[:0:-1]
+        region = seen  # u lies on no cycle of the region: a fair cycle lies ahead of its successors
+        lead.append(g.pick(rings[0]))
+
+
+def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardSearch, upper: int,
+         lap: Callable[[str], None], handover: bool = False) -> tuple[list[State], list[State],
+                                                                      tuple[int | None, int | None]]:
+    """Return (prefix, suffix, (C, C′) the thresholds found) of an optimal run by the counter procedure.
+
+    With ``handover`` (the default rule's run), raise ``Handover`` after ``HANDOVER_PROBES``
+    failing probes of one search.
+    """
+    mgr = p.mgr
+    search = CounterSearch(p, fair, reach)
+    known: list[int | None] = [None]  # τ* once the lexicographic search has it
+
+    def least(question: StagePredicate, lower: int) -> tuple[int, CounterGraph, Any]:
+        # a hand-over starts the pair table's first search (C, or C′ for run) past every failure
+        # (−1: the search's own), or at τ* once the lexicographic search has it
+        give = None if not handover else (-1 if known[0] is None else known[0])
+        return search.least(question, lower, upper, give)
+
+    def cycle_reached(g: CounterGraph, domain: Any, warm: Any) -> Any:
+        w = g.fair(domain, warm)
+        return (w,) if reach.meet(g.s_states(w)) != mgr.false else None
+
+    def project(states: list[CState]) -> list[State]:
+        return [v for v, _ in states]
+
+    if cost == "suffix":
+        tau, g, (w,) = least(cycle_reached, 0)
+        lap("threshold")
+        # the cycle near the first state of W(τ) the run reaches, then the fewest steps to it
+        _, cycle = lasso_in(g, w, (nearest_state(p, reach, g.s_states(w)), 0))
+        states = project(cycle)
+        path = ring_path(p, reach, _union(mgr, [p.layout.cube(v) for v in states]))
+        i = states.index(path[-1])
+        return path[:-1], states[i:] + states[:i], (tau, None)
+    if cost == "run":
+        def first_visit_in(g: CounterGraph, domain: Any, warm: Any) -> Any:
+            w = g.fair(domain, warm)
+            hit = first.meet(g.s_states(w))
+            return (w, hit) if hit != mgr.false else None
+
+        b, g, (w, hit) = least(first_visit_in, 0)
+        lap("threshold")
+        s1 = nearest_state(p, first, hit)
+        lead, cycle = lasso_in(g, w, (s1, 0))
+        return ring_path(p, first, p.layout.cube(s1))[:-1] + project(lead), project(cycle), (None, b)
+    tau, g_star, (w_star,) = least(cycle_reached, 0)
+    known[0] = tau  # τ* is exact: a hand-over now starts the pair table's search for C there
+
+    def leads_into(g: CounterGraph, domain: Any, warm: Any) -> Any:
+        # rings of the counter graph of b back from the π-states of W(τ*) at k = 0 (k = 0 in both)
+        rings = backward_rings(g, w_star & p.pi & g.zero, domain)
+        hit = first.meet(g.s_states(_union(mgr, rings)))
+        return (None, rings, hit) if hit != mgr.false else None
+
+    b, g_b, (_, rings, hit) = least(leads_into, tau)
+    lap("threshold")
+    s1 = nearest_state(p, first, hit)
+    state: CState = (s1, 0)
+    k = next(i for i, r in enumerate(rings) if r & g_b.cube(state) != mgr.false)
+    lead_b = [state]
+    for j in range(k - 1, -1, -1):
+        lead_b.append(g_b.pick(rings[j] & g_b.post(g_b.cube(lead_b[-1]))))
+    lead, cycle = lasso_in(g_star, w_star, (lead_b[-1][0], 0))
+    prefix = ring_path(p, first, p.layout.cube(s1))[:-1] + project(lead_b[:-1]) + project(lead)
+    return prefix, project(cycle), (tau, b)
+
+
+def _union(mgr: Any, sets: list[Any]) -> Any:
+    r = mgr.false
+    for u in sets:
+        r |= u
+    return r
+
