@@ -24,13 +24,14 @@ def add(p: argparse.ArgumentParser) -> None:
                         "(some robot is); G F pi is conjoined when it is absent")
     p.add_argument("--pi", required=True, help="the optimizing proposition, a propositional formula (e.g. 'upload')")
     p.add_argument("--engine", choices=("auto", "symbolic", "explicit"), default="auto",
-                   help="auto (default) is symbolic: the team system grows as n^k with k robots")
+                   help="auto (default): symbolic for road grids and teams of more than 4,096 combined "
+                        "positions, explicit for a few small systems")
     p.add_argument("--cost", choices=MAX_GAP_MODES, default="suffix",
                    help="suffix: minimize C (default); run: C'; lex: C' among the runs minimizing C")
     p.add_argument("--max-states", type=int, default=5000, metavar="N",
                    help="Büchi automaton size limit (default 5000)")
     p.add_argument("--max-team-states", type=int, default=None, metavar="N",
-                   help="explicit engine: the most reachable team states it may build (default 100000)")
+                   help="explicit engine: the most reachable team states it may build (default 1000000)")
     p.add_argument("--json", action="store_true", help="print the team plan as one JSON document")
     p.epilog = ("Time is team time: the team moves from one instant at which some robot arrives to the next; "
                 "C is the longest time between successive such instants where pi holds. Each robot's run is "

@@ -34,12 +34,11 @@ from .arrays import SortedSet
 
 __all__ = ["TeamSystem", "build_team_system", "MAX_TEAM_STATES", "MAX_TEAM_EDGES"]
 
-#: Default work limits, set by what the explicit optimal run can finish, not by what fits: two
-#: robots on the testbed with its lengths rounded up to whole inches make 61,152 team states,
-#: planned in 43 s (case A) and 119 s (case C), the segment search growing faster than the
-#: states; the exact testbed makes 614,900 (built in 15 s, ~0.7 GB) and case A did not finish
-#: in 15 minutes. Beyond 100,000 team states the explicit engine would run on for hours.
-MAX_TEAM_STATES = 100_000
+#: Default work limits, set by what the explicit optimal run can finish: the exact testbed's two
+#: robots make 614,900 team states and 1,492,281 transitions (built in 15 s, ~0.7 GB), which the
+#: fixpoint search plans in about 25 s of CPU (case A); three robots on a 4×4 grid make
+#: 1,043,712, which ran the engine past 8 GB — beyond the limits it stops in one line instead.
+MAX_TEAM_STATES = 1_000_000
 MAX_TEAM_EDGES = 2_000_000
 
 #: Successor rows materialized at once (per-robot int64 arrays): bounds the working memory.

@@ -8,13 +8,21 @@ A plan that fails verification is a planner bug and raises ``VerificationError``
 Engines, each a module with ``solve_team(team, automaton, pi, cost="suffix", **options) -> TeamLasso``:
 ``symbolic`` (``symplan.symbolic.team``: per-robot relations, never the team TS) and
 ``explicit`` (``symplan.explicit.team``: the reachable team TS, then the single-robot optimal
-run on it). ``auto`` picks ``symbolic``: the team TS grows as n^k with k robots, so holding it
-explicitly stops being possible long before a conjunction of per-robot relations does.
+run on it). ``auto`` picks by the team (``choose_engine``): options only one engine takes
+decide for it; a team with a road-grid robot, or whose robots' positions combine to more than
+``AUTO_EXPLICIT_POSITIONS``, goes to ``symbolic`` — the team TS grows as n^k with k robots, so
+holding it explicitly stops being possible long before a conjunction of per-robot relations
+does (two robots on an 8×8 grid: 93 s and 5.5 GB explicit, 0.9 s symbolic); a few small
+explicit systems go to ``explicit``, whose fixpoint search does not mind the many arrival
+phases of long, irregular edges that the symbolic engine steps through one time unit at a time
+(two robots on the 26-state testbed, lengths rounded to 1 in, case A: 4.7 s against 34 s wall;
+the exact testbed: 25 s, where the symbolic engine had not finished in 30 minutes).
 """
 
 from __future__ import annotations
 
 import importlib
+import math
 import time
 from dataclasses import replace
 from typing import Any, Callable, Mapping, Sequence
@@ -27,16 +35,34 @@ from .model import Team, team_of
 from .result import TeamLasso, TeamPlan, period, robot_runs
 from .verify import check_team
 
-__all__ = ["plan_team", "TEAM_ENGINES", "choose_engine"]
+__all__ = ["plan_team", "TEAM_ENGINES", "choose_engine", "AUTO_EXPLICIT_POSITIONS"]
 
 #: Engine name → module providing ``solve_team``.
 TEAM_ENGINES = {"symbolic": "symplan.symbolic.team", "explicit": "symplan.explicit.team"}
 
 
-def choose_engine(engine: str, team: Team) -> str:
-    """Return the engine that ``engine`` names for ``team``: itself, or for ``auto`` symbolic (module docstring)."""
+#: ``auto``: at most this many combined robot positions (∏ |Q_i|) and no road grid → explicit.
+AUTO_EXPLICIT_POSITIONS = 4096
+#: options only one team engine takes (the rest go to both single-robot engines' ``solve``)
+_ONLY = {"symbolic": frozenset({"order", "steps", "count_team_states", "backend", "reordering", "method",
+                                "max_memory"}),
+         "explicit": frozenset({"max_team_states", "max_team_edges", "initial_limit", "chunk_bytes",
+                                "dense_entries", "max_pairs", "procedure"})}
+
+
+def choose_engine(engine: str, team: Team, options: Mapping[str, Any] | None = None) -> str:
+    """Return the engine that ``engine`` names for ``team``: itself, or for ``auto`` the rule of the module docstring."""
     if engine == "auto":
-        return "symbolic"
+        named = set(options or ())
+        for name, only in _ONLY.items():
+            if named & only:
+                return name
+        from ..systems.ts import WeightedTS
+
+        systems = [robot.system for robot in team.robots]
+        if not all(isinstance(s, WeightedTS) for s in systems):
+            return "symbolic"  # a road grid (GridView) is never enumerated by the symbolic engine
+        return "explicit" if math.prod(s.num_states for s in systems) <= AUTO_EXPLICIT_POSITIONS else "symbolic"
     if engine not in TEAM_ENGINES:
         raise ModelError(f"unknown engine {engine!r}; choose one of auto, {', '.join(TEAM_ENGINES)}")
     return engine
@@ -94,7 +120,7 @@ def plan_team(
     formula : the mission (LTL text or a ``Formula``) over the team propositions: ``r.p``
         (robot ``r`` is at a ``p``-state) and ``p`` (some robot is).
     pi : the optimizing proposition, a propositional formula over the team propositions.
-    engine : ``"auto"`` (the symbolic engine), ``"symbolic"`` or ``"explicit"``; the plan's
+    engine : ``"auto"`` (the rule of the module docstring), ``"symbolic"`` or ``"explicit"``; the plan's
         ``engine`` names the one that ran.
     cost : ``"suffix"`` minimizes C, ``"run"`` C′, ``"lex"`` C′ among the runs minimizing C, all
         on the team run (times between successive team states where π holds).
@@ -110,7 +136,7 @@ def plan_team(
     """
     _check_arguments(formula, pi, cost, max_states, verify)
     team = team_of(robots)
-    used = choose_engine(engine, team)
+    used = choose_engine(engine, team, engine_options)
     solve_team = _solver(used)
     seconds: dict[str, float] = {}
 

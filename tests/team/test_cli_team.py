@@ -98,10 +98,17 @@ def test_infeasible_exits_1(capsys):
     assert code == 1 and json.loads(out)["status"] == "infeasible"
 
 
-def test_auto_runs_the_symbolic_engine(capsys, monkeypatch):
+def test_auto_runs_the_explicit_engine_on_a_few_small_systems(capsys):
+    # the rule (symplan.team.plan.choose_engine): a few small explicit systems → explicit
+    code, out, _ = run(capsys, "--robot", f"a={FIG2}", "-f", MISSION, "--pi", "upload", "--json")
+    assert code == 0 and json.loads(out)["engine"] == "explicit"
+
+
+def test_auto_runs_the_symbolic_engine_on_many_positions(capsys, monkeypatch, tmp_path):
     fake = types.ModuleType("symplan.symbolic.team")
     fake.solve_team = explicit_team.solve_team  # stands in for the symbolic engine: the rule is what is tested
     monkeypatch.setitem(sys.modules, "symplan.symbolic.team", fake)
+    monkeypatch.setattr("symplan.team.plan.AUTO_EXPLICIT_POSITIONS", 1)
     code, out, _ = run(capsys, "--robot", f"a={FIG2}", "-f", MISSION, "--pi", "upload", "--json")
     assert code == 0 and json.loads(out)["engine"] == "symbolic"
 

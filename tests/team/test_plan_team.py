@@ -110,9 +110,29 @@ def _fake_symbolic(monkeypatch, solve_team):
     monkeypatch.setitem(sys.modules, "symplan.symbolic.team", module)
 
 
-def test_auto_is_the_symbolic_engine(monkeypatch):
-    _fake_symbolic(monkeypatch, explicit_team.solve_team)
+def test_auto_gives_a_few_small_systems_to_the_explicit_engine():
     plan = plan_team({"a": FIG2, "b": FIG2}, MISSION, "upload")
+    assert plan.engine == "explicit" and plan.verified
+
+
+def test_auto_gives_grids_large_teams_and_symbolic_options_to_the_symbolic_engine():
+    from symplan.systems.grid import GridView, explicit_system, grid_spec
+    from symplan.team.model import team_of
+    from symplan.team.plan import AUTO_EXPLICIT_POSITIONS, choose_engine
+
+    small = team_of({"a": FIG2, "b": FIG2})
+    assert choose_engine("auto", small) == "explicit"
+    assert choose_engine("auto", small, {"order": "blocks"}) == "symbolic"
+    assert choose_engine("auto", small, {"steps": "event"}) == "symbolic"
+    assert choose_engine("auto", team_of({"a": GridView(grid_spec(2)), "b": FIG2})) == "symbolic"
+    # 64 states each: 4,096 positions stay explicit, a third robot makes 262,144
+    grid = explicit_system(grid_spec(4))
+    assert grid.num_states ** 2 == AUTO_EXPLICIT_POSITIONS
+    assert choose_engine("auto", team_of({"a": grid, "b": grid})) == "explicit"
+    assert choose_engine("auto", team_of({"a": grid, "b": grid, "c": grid})) == "symbolic"
+    assert choose_engine("auto", team_of({"a": grid, "b": grid, "c": grid}), {"max_team_states": 9}) == "explicit"
+    spec = grid_spec(4)
+    plan = plan_team({"a": GridView(spec), "b": GridView(spec.corner_start(1))}, "GF a.gather & GF b.gather", "upload")
     assert plan.engine == "symbolic" and plan.verified
 
 
