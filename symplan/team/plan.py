@@ -51,7 +51,7 @@ _ONLY = {"symbolic": frozenset({"order", "steps", "count_team_states", "backend"
 
 
 def choose_engine(engine: str, team: Team, options: Mapping[str, Any] | None = None) -> str:
-    """Return the engine that ``engine`` names for ``team``: itself, or for ``auto`` the rule of the module docstring."""
+    """Return the engine ``engine`` names for ``team``: itself, or for ``auto`` the module docstring's rule."""
     if engine == "auto":
         named = set(options or ())
         for name, only in _ONLY.items():
