@@ -62,7 +62,8 @@ def test_a_run_over_its_time_limit_is_killed_and_reported_as_timeout():
 
 
 def test_a_run_over_its_memory_limit_is_reported_as_memory():
-    row = run_one(BenchRun(grid=128, mission="A", engine="explicit", timeout=60, memory_mb=250))
+    # 256²: the explicit engine's int32 product plans 128² within 250 MB now
+    row = run_one(BenchRun(grid=256, mission="A", engine="explicit", timeout=60, memory_mb=250))
     assert row["status"] == "memory", row["message"]
 
 
