@@ -16,7 +16,7 @@ does (two robots on an 8×8 grid: 93 s and 5.5 GB explicit, 0.9 s symbolic); a f
 explicit systems go to ``explicit``, whose fixpoint search does not mind the many arrival
 phases of long, irregular edges that the symbolic engine steps through one time unit at a time
 (two robots on the 26-state testbed, lengths rounded to 1 in, case A: 4.7 s against 34 s wall;
-the exact testbed: 25 s, where the symbolic engine had not finished in 30 minutes).
+the exact testbed: 25 s, where the symbolic engine had not finished in 25 minutes).
 """
 
 from __future__ import annotations
