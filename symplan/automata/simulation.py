@@ -15,7 +15,7 @@ variables can. Both give the same classes, numbered alike.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any, Hashable, Sequence
 
 from .bddvars import aux
 from .letters import LetterSets
@@ -213,17 +213,23 @@ def _refine(bdd: Any, num_states: int, edges: Sequence[tuple[int, Bdd, int, int]
         cls, above = new_cls, new_above
 
 
-def _partition(bdd: Any, sig: Sequence[Bdd], old_cls: list[int] | None = None, old_above: list[set[int]] | None = None,
-               work: Work | _Steps | None = None) -> tuple[list[int], list[set[int]]]:
-    ids: dict[Bdd, int] = {}
+def _number_signatures(sigs: Sequence[Hashable]) -> tuple[list[int], list[int]]:
+    """Number the distinct signatures in order of first appearance: each state's class, each class's first state."""
+    ids: dict[Hashable, int] = {}
     cls: list[int] = []
     reps: list[int] = []
-    for p, s in enumerate(sig):
+    for p, s in enumerate(sigs):
         c = ids.get(s)
         if c is None:
             c = ids[s] = len(reps)
             reps.append(p)
         cls.append(c)
+    return cls, reps
+
+
+def _partition(bdd: Any, sig: Sequence[Bdd], old_cls: list[int] | None = None, old_above: list[set[int]] | None = None,
+               work: Work | _Steps | None = None) -> tuple[list[int], list[set[int]]]:
+    cls, reps = _number_signatures(sig)
     # The relation only shrinks: q can simulate p now only if q's old class simulated p's.
     # Comparing just those pairs keeps a round near-linear when the relation is sparse.
     by_old: dict[int, list[int]] = {}
@@ -322,15 +328,7 @@ def _refine_letters(bdd: Any, num_states: int, edges: Sequence[tuple[int, Bdd, i
 def _partition_letters(sigs: Sequence[_LetterSig], rows: Sequence[dict[int, int]], old_above: list[set[int]],
                        old_cls: list[int], state_implies: Any, work: _Steps) -> tuple[list[int], list[set[int]]]:
     """``_partition`` on letter-set signatures (``_refine_letters``; ``rows`` holds their terms)."""
-    ids: dict[_LetterSig, int] = {}
-    cls: list[int] = []
-    reps: list[int] = []
-    for p, s in enumerate(sigs):
-        c = ids.get(s)
-        if c is None:
-            c = ids[s] = len(reps)
-            reps.append(p)
-        cls.append(c)
+    cls, reps = _number_signatures(sigs)
     by_old: dict[int, list[int]] = {}
     for j, q in enumerate(reps):
         by_old.setdefault(old_cls[q], []).append(j)

@@ -46,7 +46,7 @@ from typing import Any, Callable, Iterator
 
 from ..errors import Infeasible
 from .bitvec import Vec, bits_for
-from .fixpoints import ForwardSearch, backward_rings, fair_states
+from .fixpoints import ForwardSearch, backward_rings, fair_states, rings_into
 from .product import Product
 from .threshold import bisect_threshold, least_integer_threshold
 from .witness import State, nearest_state, ring_path
@@ -318,16 +318,7 @@ class CounterSearch:
 
 def _path(g: CounterGraph, start: CState, targets: Any, region: Any) -> list[CState]:
     """Return a fewest-step path of ``g`` inside ``region`` from ``start`` into ``targets``."""
-    mgr = g.mgr
-    rings = [g.cube(start)]
-    seen = rings[0]
-    while rings[-1] & targets == mgr.false:
-        mgr.counters.fixpoint_iterations += 1
-        ring = g.post(rings[-1]) & region & ~seen
-        if ring == mgr.false:
-            raise RuntimeError("internal error: a counter-graph target is not reachable")
-        rings.append(ring)
-        seen |= ring
+    rings = rings_into(g, g.cube(start), targets, region, "a counter-graph target")
     path = [g.pick(rings[-1] & targets)]
     for j in range(len(rings) - 2, -1, -1):
         path.append(g.pick(rings[j] & g.pre(g.cube(path[-1]))))

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
-__all__ = ["reachable", "until", "fair_states", "ForwardSearch", "fair_segment_states", "backward_rings",
+__all__ = ["reachable", "until", "fair_states", "ForwardSearch", "rings_into", "fair_segment_states", "backward_rings",
            "bounded_pre"]
 
 
@@ -114,6 +114,26 @@ class ForwardSearch:
             self._step()
         self.g.mgr.observe(self.reached)
         return self.reached
+
+
+def rings_into(g: Any, start: Any, targets: Any, region: Any, what: str) -> list[Any]:
+    """Return the forward onion rings from ``start`` inside ``region`` up to the first that meets ``targets``.
+
+    Ring k holds the states first reached in k steps; the witnesses pick a fewest-step path back
+    through them. ``RuntimeError`` names ``what`` when the targets are out of reach (a planner bug:
+    the fixpoints promised them).
+    """
+    mgr = g.mgr
+    rings = [start]
+    seen = start
+    while rings[-1] & targets == mgr.false:
+        mgr.counters.fixpoint_iterations += 1
+        ring = g.post(rings[-1]) & region & ~seen
+        if ring == mgr.false:
+            raise RuntimeError(f"internal error: {what} is not reachable")
+        rings.append(ring)
+        seen |= ring
+    return rings
 
 
 def fair_segment_states(g: Any, start: Any) -> Any:

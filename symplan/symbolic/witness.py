@@ -17,7 +17,7 @@ from __future__ import annotations
 from typing import Any
 
 from .dial import CostLayers
-from .fixpoints import ForwardSearch
+from .fixpoints import ForwardSearch, rings_into
 from .product import Product
 from .segments import PairTable, SegmentGraph
 
@@ -78,16 +78,7 @@ def _backtrack(g: SegmentGraph, p: Product, rings: list[Any], last: State) -> li
 
 def segment_path(g: SegmentGraph, p: Product, start: State, targets: Any, region: Any) -> list[State]:
     """Return the fewest-segment S-path of ``g`` inside ``region`` from ``start`` into ``targets``."""
-    mgr, lay = p.mgr, p.layout
-    rings = [lay.cube(start)]
-    seen = rings[0]
-    while seen & targets == mgr.false:
-        mgr.counters.fixpoint_iterations += 1
-        ring = g.post(rings[-1]) & region & ~seen
-        if ring == mgr.false:
-            raise RuntimeError("internal error: the segment target is not reachable")
-        rings.append(ring)
-        seen |= ring
+    rings = rings_into(g, p.layout.cube(start), targets, region, "the segment target")
     return _backtrack(g, p, rings, pick_state(p, rings[-1] & targets))
 
 
