@@ -18,8 +18,14 @@ grew from ~160 nodes to ~3 million without it); interleaving x with y helps grid
 (both measured).
 
 The ``counter`` decision procedure adds, on demand, a *cost counter* (``Layout.counter``): bits
-``_k0, _k0', _k1, …`` declared below everything else, each beside its primed copy, as many as the
-largest threshold probed needs (declared bits are never removed, so later probes reuse them).
+``_k0, _k0', _k1, …`` inserted *above* everything else, most significant on top, each beside its
+primed copy, as many as the largest threshold probed needs (declared bits are never removed, so
+later probes reuse them). On top, a set of counter states is a small decision on k over product
+sets without the counter (one per value, shared), and the counter's relation a decision on
+(k, k′) over the per-weight partitions themselves; the images split by counter value at the top
+instead of merging counter sub-graphs below every product path. Measured against the counter
+below everything (same run, aperiodic grids, missions A and D, every cost mode): whole solves
+1.9–2.3× faster (1024×1024 mission D 10.5 → 4.8 s), unstructured systems 1.0–1.3×.
 
 A field's bits as a bit vector (``Layout.cur(name)``) is a ``Vec``; its arithmetic lives in
 ``bitvec``.
@@ -127,7 +133,8 @@ class Layout:
         have = len(self._counter)
         if width > have:
             new = [(f"_k{level}", f"_k{level}'") for level in range(have, width)]
-            self.bdd.declare(*[b for pair in new for b in pair])
+            # more significant bits above the ones declared before: each new pair goes to the top
+            _declare_on_top(self.bdd, [b for pair in reversed(new) for b in pair])
             self._counter += new
         bits = self._counter[::-1]  # most significant first
         return Vec(self.bdd, [c for c, _ in bits]), Vec(self.bdd, [n for _, n in bits])
@@ -205,3 +212,19 @@ class Layout:
             bits += [cb, nb]
         keys = sorted({interleave(a, b, w) for a, b in pairs})
         return from_sorted_keys(self.bdd, bits, keys)
+
+
+def _declare_on_top(bdd: Any, names: list[str]) -> None:
+    """Declare ``names`` above every variable, in this order (top first).
+
+    CUDD inserts a variable at a level; ``dd.autoref`` has no such call, so there the new
+    variables are declared at the bottom and the whole order shuffled (its BDDs stay valid).
+    """
+    insert = getattr(bdd, "insert_var", None)
+    if insert is not None:
+        for name in reversed(names):
+            insert(name, 0)
+        return
+    old = sorted(bdd.vars, key=bdd.level_of_var)
+    bdd.declare(*names)
+    bdd.reorder({v: level for level, v in enumerate(names + old)})
