@@ -129,3 +129,20 @@ def test_source_bits_may_go_below_everything():
     assert lay.sources == "bottom" and Layout(Manager("cudd").bdd, (Field("x", 2),), 2).sources == "interleaved"
     with pytest.raises(ValueError, match="interleaved"):
         Layout(Manager("cudd").bdd, (Field("x", 2),), 1, sources="top")
+
+
+def test_counter_bits_go_on_top_most_significant_first_and_sets_survive(layout):
+    bdd = layout.bdd
+    state = layout.cur("a").eq_const(5) & layout.cur("b").eq_const(2)
+    before = sorted(bdd.vars, key=bdd.level_of_var)
+    k, k1 = layout.counter(2)
+    pinned = state & k.eq_const(3)
+    k, k1 = layout.counter(4)  # widened later: the new, more significant bits go above the old ones
+    order = sorted(bdd.vars, key=bdd.level_of_var)
+    assert order[:8] == ["_k3", "_k3'", "_k2", "_k2'", "_k1", "_k1'", "_k0", "_k0'"]
+    assert order[8:] == before and k.bits == ("_k3", "_k2", "_k1", "_k0")
+    # sets built before a widening keep their meaning: the new bits are free in them
+    assert _models(layout, state) == {(5, 2, a1, b1) for a1 in range(8) for b1 in range(8)}
+    values = {sum(int(m[b]) << (3 - i) for i, b in enumerate(k.bits))
+              for m in bdd.pick_iter(pinned, care_vars=set(k.bits))}
+    assert values == {3, 7, 11, 15}
