@@ -11,7 +11,7 @@ every τ time units at most. So
     W(τ) ∩ {k = 0} ∩ S = the S-states with a fair cycle of segments ≤ τ (the pair table's W(τ)).
 
 No source bits and no table: each probe builds its relation (the partitions with the counter's
-bits beside them, below every other bit; the part that does not depend on τ is built once) and
+bits above every other bit, ``Layout.counter``; the part that does not depend on τ is built once) and
 runs one fixpoint over the counter states a path from a π-state reaches (``ExactCosts``). It pays
 where the pair table's items — pairs of a source and a state — are large BDDs while the optimum
 is small (aperiodic road grids: the table's source bits double the variables the irregular
