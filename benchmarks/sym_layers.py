@@ -1,7 +1,10 @@
 """The symbolic engine's cost layers before and after, same run: aperiodic and periodic grids, far lots.
 
     .venv/bin/python benchmarks/sym_layers.py --before DIR [--after DIR]
-        [--rows aperiodic:256,512 periodic:1024 far:64,128] [--missions A,D] [--cost suffix] [--timeout 300]
+        [--rows aperiodic:256,512 periodic:1024 far:64,128 uniform:1000] [--missions A,D] [--cost suffix]
+        [--timeout 300]
+
+``uniform`` and ``geometric`` rows are the unstructured systems of ``auto_unstructured.py`` (n states).
 
 ``DIR`` holds an older ``symplan`` package (e.g. ``git archive <commit> symplan | tar -x -C DIR``);
 each row runs in a child process, first with ``DIR`` put first on ``PYTHONPATH`` ("before"), then
@@ -77,7 +80,8 @@ def main() -> None:
         family, sizes = spec.split(":")
         for mission in args.missions.split(","):
             for n in (int(x) for x in sizes.split(",")):
-                req = {"family": "far-lots" if family == "far" else "grid", "n": n, "mission": mission,
+                kind = {"far": "far-lots", "uniform": "uniform", "geometric": "geometric"}.get(family, "grid")
+                req = {"family": kind, "n": n, "mission": mission,
                        "engine": "symbolic", "length_period": 0 if family == "aperiodic" else 8, "cost": args.cost}
                 old, new = run(req, args.before, args.timeout), run(req, args.after, args.timeout)
                 keys = {"suffix": ("cost",), "run": ("cost_run",), "lex": ("cost", "cost_run")}[args.cost]
