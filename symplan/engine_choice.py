@@ -7,15 +7,16 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
 2. a road grid encoding (``GridEncoding``) that does not repeat within its sides → explicit,
    on the explicit system built from the grid by numpy, when its road lengths are drawn
    independently (``length_period`` None or at least the side) and it has at most
-   ``GRID_EXPLICIT_STATES`` (256²) states and ``GRID_PRODUCT_LIMIT`` product states, or when its
+   ``GRID_EXPLICIT_STATES`` (32²) states and ``GRID_PRODUCT_LIMIT`` product states, or when its
    lengths repeat but its lot pattern is as large as the grid (one far gather lot and one far
    upload lot) and its product is at most ``FAR_LOTS_PRODUCT_LIMIT``. The build
    (``symplan.systems.grid_ts``) is inside the solve: 0.01 s at 64², 0.2 s at 256². Without
    repetition the grid's BDDs grow with its size (a relation term per row and column, or per
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
-   engine 1.1–1.8× faster (two runs) at 256² (missions A, B, D, F), as fast at 512² (A, 13.3 s
-   against 12.6 s, with 2.2 GB against 0.2 GB); far lots, the crossover between 2 and 3 million product states (the
+   engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one as fast or
+   faster from 64² on (two runs at 64² and 128²: 0.7–1.6×; 1.5–2.7× at 256², 2.7–4.8× at 512²,
+   missions A, B, D, F); far lots, the crossover between 2 and 3 million product states (the
    constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
@@ -69,21 +70,23 @@ EXPLICIT_PRODUCT_LIMIT = 2_000_000
 #: engine's) outweighs its faster solve (rule 5).
 STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
-#: (rule 2): 256², where the explicit engine (the grid's build included) was 1.1–1.8× faster (two runs);
-#: at 512² it was as fast on mission A (13.3 s against 12.6 s) but needed 2.2 GB against 0.2 GB.
-GRID_EXPLICIT_STATES = 262_144
+#: (rule 2): 32² (4,096 states), where the explicit engine (the grid's build included) was 1.4–1.8×
+#: faster (missions A, B, D, F; 0.01–0.06 s against 0.02–0.09 s). From 64² (16,384 states) the
+#: symbolic engine was as fast or faster in two runs (0.7–1.6× at 64² and 128²; the one 0.7 was
+#: 0.55 s against 0.38 s on mission D at 128², 0.97 in the other run), and 1.5–4.8× faster at
+#: 256²–512², since its counter's bits sit on top of the order.
+GRID_EXPLICIT_STATES = 4_096
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
 #: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. The crossover
 #: follows the product, not the side (first solves, explicit build included): at 256² the
 #: explicit engine was 1.2× faster on mission A (786,432 product states) and 1.0–1.6× on D
 #: (1,835,008); at 512² 1.5× slower on A (3.1 M) — and its memory grows with the product.
 FAR_LOTS_PRODUCT_LIMIT = 2_000_000
-#: The product (states × Büchi states) up to which such a grid goes to the explicit engine: a
-#: grid's reachable product is a fraction of the full one (each lane's lot), so its memory per full
-#: product state is below a JSON system's — at 256² missions A–F (0.79–3.7 M product states) took
-#: 0.75–0.91 GB, and mission F there was 1.4× faster explicit. This bound admits 256² with up to 15
-#: Büchi states (at most ~1 GB by those numbers).
-GRID_PRODUCT_LIMIT = 4_000_000
+#: The product (states × Büchi states) up to which such a grid goes to the explicit engine: the
+#: explicit engine's work follows the product, the symbolic engine's on these grids hardly the
+#: automaton (mission F's 14 Büchi states cost it about what D's 7 do). This bound admits 32² with up
+#: to 16 Büchi states (mission F: 57,344), the largest products measured where explicit won.
+GRID_PRODUCT_LIMIT = 65_536
 
 
 @dataclass(frozen=True)

@@ -94,18 +94,23 @@ def test_the_testbed_cases_plan_alike_under_auto(cost):
 def test_a_grid_that_does_not_repeat_goes_to_the_explicit_engine_while_small():
     d = translate(specification(mission("D").formula, mission("D").pi)).num_states
     both = ("explicit", "symbolic")
-    aperiodic = grid_encoding(grid_spec(64, seed=0, length_period=None))
+    aperiodic = grid_encoding(grid_spec(32, seed=0, length_period=None))
     choice = choose(aperiodic, d, "suffix", loaded=both)
     assert choice.engine == "explicit" and "road lengths drawn independently" in choice.reason
-    # irregular lengths: explicit up to 256² (GRID_EXPLICIT_STATES) while the product fits, symbolic beyond
-    side = 256
+    # irregular lengths: explicit up to 32² (GRID_EXPLICIT_STATES) while the product fits, symbolic beyond
+    side = 32
     assert side * side * 4 == GRID_EXPLICIT_STATES
     at_limit = grid_encoding(grid_spec(side, seed=0, length_period=None))
     assert choose(at_limit, d, "suffix", loaded=both).engine == "explicit"
     over = choose(grid_encoding(grid_spec(side + 1, seed=0, length_period=None)), d, "suffix", loaded=both)
     assert over.engine == "symbolic" and f"{4 * (side + 1) ** 2:,} states > {GRID_EXPLICIT_STATES:,}" in over.reason
+    # the benchmark's sizes from 64² on, every mission: symbolic (its table in benchmarks/README.md)
+    f_states = translate(specification(mission("F").formula, mission("F").pi)).num_states
+    for n in (64, 256, 512):
+        big = grid_encoding(grid_spec(n, seed=0, length_period=None))
+        assert {choose(big, b, "suffix", loaded=both).engine for b in (d, f_states)} == {"symbolic"}
     f = GRID_PRODUCT_LIMIT // GRID_EXPLICIT_STATES  # Büchi states at the grid's product limit, then one more
-    assert f >= 14 and choose(at_limit, f, "suffix", loaded=both).engine == "explicit"  # mission F's 14 fit
+    assert f >= f_states and choose(at_limit, f, "suffix", loaded=both).engine == "explicit"  # mission F's fit
     by_product = choose(at_limit, f + 1, "suffix", loaded=both)
     assert by_product.engine == "symbolic" and f"product states > {GRID_PRODUCT_LIMIT:,}" in by_product.reason
     # a length period as long as the side is no repetition; a shorter one is
