@@ -135,9 +135,9 @@ def test_counter_bits_go_on_top_most_significant_first_and_sets_survive(layout):
     bdd = layout.bdd
     state = layout.cur("a").eq_const(5) & layout.cur("b").eq_const(2)
     before = sorted(bdd.vars, key=bdd.level_of_var)
-    k, k1 = layout.counter(2)
+    k, _ = layout.counter(2)
     pinned = state & k.eq_const(3)
-    k, k1 = layout.counter(4)  # widened later: the new, more significant bits go above the old ones
+    k, _ = layout.counter(4)  # widened later: the new, more significant bits go above the old ones
     order = sorted(bdd.vars, key=bdd.level_of_var)
     assert order[:8] == ["_k3", "_k3'", "_k2", "_k2'", "_k1", "_k1'", "_k0", "_k0'"]
     assert order[8:] == before and k.bits == ("_k3", "_k2", "_k1", "_k0")
