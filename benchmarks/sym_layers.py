@@ -1,6 +1,6 @@
 """The symbolic engine's cost layers before and after, same run: aperiodic and periodic grids, far lots.
 
-    .venv/bin/python benchmarks/sym_layers.py --before DIR [--after DIR]
+    .venv/bin/python benchmarks/sym_layers.py [--before DIR] [--after DIR]
         [--rows aperiodic:256,512 periodic:1024 far:64,128 uniform:1000] [--missions A,D] [--cost suffix]
         [--timeout 300]
 
@@ -11,7 +11,8 @@ each row runs in a child process, first with ``DIR`` put first on ``PYTHONPATH``
 with this checkout or ``--after DIR`` ("after"), back to back, so both see the same machine load. A row times
 ``symplan.symbolic.solve`` (CPU seconds, best of 3 while a run takes under a second; the grid's
 construction outside the clock) with its default method, and prints a Markdown table with the
-method each side ran, the optimum (which must agree) and the ratio before / after.
+method each side ran, the optimum (which must agree) and the ratio before / after. Without
+``--before`` only the "after" side runs (sizes too large to run twice), its peak RSS beside it.
 """
 
 from __future__ import annotations
@@ -41,8 +42,10 @@ for _ in range(3):
     best, spent = min(best, took), spent + took
     if spent > 1.0:
         break
+import resource
 print(json.dumps({{"cpu_s": best, "cost": str(lasso.cost), "cost_run": str(lasso.cost_run),
-                  "method": lasso.stats.get("method"), "images": lasso.stats.get("image_ops")}}))
+                  "method": lasso.stats.get("method"), "images": lasso.stats.get("image_ops"),
+                  "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024}}))
 """
 
 
@@ -67,7 +70,7 @@ def run(req: dict, tree: Path | None, timeout: float) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--before", type=Path, required=True)
+    ap.add_argument("--before", type=Path, default=None, help="default: run the after side only")
     ap.add_argument("--after", type=Path, default=None, help="default: this checkout")
     ap.add_argument("--rows", nargs="+", default=["aperiodic:256,512", "periodic:1024", "far:64,128,256,512"])
     ap.add_argument("--missions", default="A,D")
@@ -83,7 +86,10 @@ def main() -> None:
                 kind = {"far": "far-lots", "uniform": "uniform", "geometric": "geometric"}.get(family, "grid")
                 req = {"family": kind, "n": n, "mission": mission,
                        "engine": "symbolic", "length_period": 0 if family == "aperiodic" else 8, "cost": args.cost}
-                old, new = run(req, args.before, args.timeout), run(req, args.after, args.timeout)
+                # before first, then after: back to back, under the same load
+                old = {"status": "not run"} if args.before is None else run(req, args.before, args.timeout)
+                new = run(req, args.after, args.timeout)
+                rss = f" ({new['rss_mb']} MB)" if args.before is None and new["status"] == "ok" else ""
                 keys = {"suffix": ("cost",), "run": ("cost_run",), "lex": ("cost", "cost_run")}[args.cost]
                 if old["status"] == new["status"] == "ok" and any(old[k] != new[k] for k in keys):
                     raise SystemExit(f"the optima differ at {req}: {old} {new}")
@@ -93,7 +99,7 @@ def main() -> None:
 
                 ratio = f"{old['cpu_s'] / new['cpu_s']:.1f}×" if old["status"] == new["status"] == "ok" else "—"
                 c = new.get(keys[-1], old.get(keys[-1], "—"))
-                row = [family, n, mission, args.cost, cell(old), cell(new), ratio, c]
+                row = [family, n, mission, args.cost, cell(old), cell(new) + rss, ratio, c]
                 lines.append("| " + " | ".join(str(x) for x in row) + " |")
                 print(lines[-1], flush=True)
     print("\n".join(lines))
