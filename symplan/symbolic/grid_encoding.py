@@ -34,7 +34,10 @@ from .encoding import SystemEncoding
 from .bitvec import Vec, bits_for, from_sorted_keys
 from .layout import Field, Layout
 
-__all__ = ["GridEncoding", "grid_encoding"]
+__all__ = ["GridEncoding", "grid_encoding", "FEW_LOTS"]
+
+#: Lots in the whole grid up to which the segment sources go below every other bit (``source_placement``).
+FEW_LOTS = 4
 
 
 class GridEncoding(SystemEncoding):
@@ -62,6 +65,27 @@ class GridEncoding(SystemEncoding):
         coords = [(f, level) for level in reversed(range(max(bx, by)))
                   for f, width in (("x", bx), ("y", by)) if level < width]
         return (("h", 1), ("h", 0), *coords)
+
+    @property
+    def source_placement(self) -> str:
+        """Return ``"bottom"`` when the grid holds at most ``FEW_LOTS`` lots, else ``"interleaved"``.
+
+        With few lots the segment sources are a few states at one or two intersections (far lots:
+        one upload lot, so S is that arrival state × the automaton's states): interleaved, their
+        constant bits sit between every pair of state bits and double each cost layer's nodes
+        (233 against 125 on average at 256², mission A), while at the bottom they are a small
+        shared tail. Measured (mission A, symbolic solve, same runs): far lots 64² 0.20 → 0.15 s,
+        256² 1.25 → 0.77 s; with more lots the sources spread and the bottom loses — 8 lots on
+        256² 0.34 → 0.36 s, 32 lots 0.15 → 2.0 s, the default density 0.04 → 32 s.
+        """
+        return "bottom" if self.lot_count <= FEW_LOTS else "interleaved"
+
+    @property
+    def lot_count(self) -> int:
+        """Return the number of lot states in the grid (the pattern's slots times their repetitions)."""
+        spec = self.spec
+        return sum(len(range(px, spec.n, spec.period)) * len(range(py, spec.m, spec.period))
+                   for px, py, _, _ in spec.pattern)
 
     @property
     def weight_scale(self) -> Fraction:

@@ -107,6 +107,8 @@ class Layout:
         # every field's bit names per copy, computed once: the witness builds a cube per state
         self._bits = {(f.name, c): tuple(self.bit(f.name, level, c) for level in reversed(range(f.width)))
                       for f in self.fields for c in _COPIES}
+        self._flat = {c: [(b, i, f.width - 1 - j) for i, f in enumerate(self.fields)
+                          for j, b in enumerate(self.field_bits(f.name, c))] for c in _COPIES}
         self.flag = _FLAG
         self.vars = {c: tuple(self.field_bits(f.name, c) for f in self.fields) for c in _COPIES}
         self.cur_vars = self._all("cur")
@@ -168,20 +170,17 @@ class Layout:
     # -- concrete states ------------------------------------------------------------------
     def cube(self, values: Sequence[int], copy: str = "cur") -> Any:
         """Return the BDD of the one state whose field values are ``values`` (in ``fields`` order)."""
-        assignment: dict[str, bool] = {}
-        for f, v in zip(self.fields, values, strict=True):
-            for j, b in enumerate(self.field_bits(f.name, copy)):
-                assignment[b] = bool((v >> (f.width - 1 - j)) & 1)
-        return self.bdd.cube(assignment)
+        if len(values) != len(self.fields):
+            raise ValueError(f"a state has {len(self.fields)} fields, not {len(values)}")
+        # one flat list of (bit, field, shift) per copy: the witness builds a cube per state
+        return self.bdd.cube({b: bool((values[i] >> k) & 1) for b, i, k in self._flat[copy]})
 
     def decode(self, assignment: Mapping[str, bool], copy: str = "cur") -> tuple[int, ...]:
         """Return the field values of a state from a (full) assignment of its ``copy`` bits."""
-        out = []
-        for f in self.fields:
-            v = 0
-            for b in self.field_bits(f.name, copy):
-                v = (v << 1) | int(bool(assignment[b]))
-            out.append(v)
+        out = [0] * len(self.fields)
+        for b, i, k in self._flat[copy]:
+            if assignment[b]:
+                out[i] |= 1 << k
         return tuple(out)
 
     def system_values(self, state: tuple[int, ...]) -> dict[str, int]:

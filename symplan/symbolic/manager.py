@@ -147,11 +147,36 @@ class Manager:
         return int(self.bdd.count(u, nvars=nvars))
 
     def pick(self, u: Any, care_vars: Iterable[str]) -> dict[str, bool]:
-        """Return one satisfying assignment of ``u`` that fixes every variable of ``care_vars`` (and of its support)."""
+        """Return one satisfying assignment of ``u`` that fixes every variable of ``care_vars`` (and of its support).
+
+        With CUDD: one walk from the root to the constant true, the else branch first, every
+        variable off the path false — the least assignment in the variable order among those of
+        the walk. dd's ``pick_iter`` enumerates minterms in Python and computes the support
+        first: 4–8× the CPU, and the witness picks once per state of the run (most of its time
+        on far lots).
+        """
+        if self._and_exists is not None:
+            return self._walk(u, care_vars)
         care = set(care_vars) | self.bdd.support(u)
         for a in self.bdd.pick_iter(u, care_vars=care):
             return a
         raise ValueError("pick from an empty set")
+
+    def _walk(self, u: Any, care_vars: Iterable[str]) -> dict[str, bool]:
+        false, true = self.bdd.false, self.bdd.true
+        if u == false:
+            raise ValueError("pick from an empty set")
+        values = dict.fromkeys(care_vars, False)
+        # ``low``/``high`` are the regular node's children: a complemented node flips them.
+        node, flip = u, False
+        while node != true and node != false:
+            flip ^= node.negated
+            low = node.low
+            if low == (true if flip else false):  # the else branch is empty: take then
+                values[node.var], node = True, node.high
+            else:
+                values[node.var], node = False, low
+        return values
 
     def shared_nodes(self, roots: Iterable[Any]) -> int:
         """Return the number of BDD nodes of ``roots`` together, each shared node counted once."""

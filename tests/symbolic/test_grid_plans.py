@@ -29,3 +29,38 @@ def test_grid_encoding_plans_like_the_explicit_grid(name, n, seed, method):
         assert KEY[mode](got) == KEY[mode](ref), (name, n, seed, mode)
         assert got.reachable_states == ref.reachable_states and got.product_states == ref.product_states
         assert not check(explicit, m.formula, m.pi, got)
+
+
+def _far_lots(n: int, seed: int):
+    """One gather and one upload lot at opposite corners (the far-lots benchmark's grid)."""
+    from dataclasses import replace
+
+    return replace(grid_spec(n, seed=seed), period=n, pattern=((0, 0, 3, "gather"), (n - 1, n - 1, 0, "upload")))
+
+
+@pytest.mark.parametrize("name", ["A", "D"])
+@pytest.mark.parametrize("n, seed", [(4, 0), (8, 3)])
+@pytest.mark.parametrize("method", ["pairs", "seg"])
+def test_far_lots_put_the_sources_at_the_bottom_and_plan_like_the_explicit_grid(name, n, seed, method):
+    m = mission(name)
+    spec = _far_lots(n, seed)
+    enc = grid_encoding(spec)
+    assert enc.lot_count == 2 and enc.source_placement == "bottom"
+    explicit = explicit_system(spec)
+    automaton = translate(specification(m.formula, m.pi))
+    for mode in ("suffix", "run", "lex"):
+        got = solve(enc, automaton, m.pi, mode, method=method)
+        ref = explicit_solve(explicit, automaton, m.pi, mode)
+        assert got.stats["sources"] == "bottom"
+        assert KEY[mode](got) == KEY[mode](ref), (name, n, seed, mode)
+        assert not check(explicit, m.formula, m.pi, got)
+
+
+def test_grids_with_more_than_a_few_lots_keep_the_sources_interleaved():
+    dense = grid_encoding(grid_spec(64, seed=0))
+    assert dense.lot_count > 4 and dense.source_placement == "interleaved"
+    from dataclasses import replace
+
+    spec = grid_spec(16, seed=0)
+    repeated = grid_encoding(replace(spec, period=8, pattern=((0, 0, 3, "gather"), (7, 7, 0, "upload"))))
+    assert repeated.lot_count == 8 and repeated.source_placement == "interleaved"
