@@ -76,19 +76,28 @@ class SegmentLayers(CostLayers):
     """A cost-layered search over segment items (v, flag), settled by the segment rules (module docstring).
 
     The region and the flag are applied once per layer when it is settled — both distribute over
-    the union of the weights' images — not once per weight.
+    the union of the weights' images — not once per weight. Settled items and dominated ones are
+    one set, ``blocked``: (v, 1) settled blocks (v, 0) and (v, 1) alike, so a layer's new items
+    are its candidates outside it, and the flag-1 ones among them block their (v, 0) in the same
+    layer (10 BDD operations per layer instead of 16: far lots 1.0–1.2× faster whole solves, 64² and 256², missions A and D).
     """
 
     def __init__(self, product: Any, region: Any, forward: bool = True, bound: int | None = None):
         super().__init__(product, forward, bound)
         lay = product.layout
-        self.region = region
+        mgr = self.mgr
+        # every raw item is an image, hence a valid state: a region holding them all restricts nothing
+        self.region = None if product.valid & ~region == mgr.false else region
         self.accepting = product.accepting
-        self.flag = self.mgr.bdd.var(lay.flag)
+        self.flag = mgr.bdd.var(lay.flag)
         self._fv = [lay.flag]
-        self.settled = self.mgr.false
-        #: ∃flag. settled ∧ flag: the states already reached through F (for dominance)
-        self.settled_f = self.mgr.false
+        #: the items settled so far, and every (v, 0) whose (v, 1) is settled: none of them is new again
+        self.blocked = mgr.false
+
+    @property
+    def settled(self) -> Any:
+        """The settled items and those they dominate (``blocked``)."""
+        return self.blocked
 
     def flag_seeds(self, states: Any) -> Any:
         """Return the items of ``states`` at their start: flag set exactly on the accepting ones."""
@@ -97,13 +106,17 @@ class SegmentLayers(CostLayers):
 
     def settle(self) -> tuple[int, Any]:
         """Pop the least layer and return (its cost, its newly settled items; possibly empty)."""
-        mgr, acc, flag = self.mgr, self.accepting, self.flag
-        c, raw = self.pop()
+        mgr, flag = self.mgr, self.flag
+        c, new = self.pop()
         mgr.counters.fixpoint_iterations += 1
-        new = raw & self.region
-        new = ((new & ~acc) | (mgr.exist(self._fv, new & acc) & flag)) & ~self.settled
-        self.settled_f |= mgr.exist(self._fv, new & flag)
-        new &= flag | ~self.settled_f
+        if self.region is not None:
+            new &= self.region
+        # entering an accepting state sets the flag
+        new = mgr.bdd.ite(self.accepting, mgr.exist(self._fv, new) & flag, new) & ~self.blocked
+        through_f = mgr.exist(self._fv, new & flag)  # the states newly settled with the flag set
+        if through_f != mgr.false:
+            new &= flag | ~through_f  # (v, 0) is dominated by (v, 1) at the same cost
+            self.blocked |= through_f
         if new != mgr.false:
-            self.settled |= new
+            self.blocked |= new
         return c, new
