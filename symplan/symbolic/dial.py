@@ -79,7 +79,8 @@ class SegmentLayers(CostLayers):
     the union of the weights' images — not once per weight. Settled items and dominated ones are
     one set, ``blocked``: (v, 1) settled blocks (v, 0) and (v, 1) alike, so a layer's new items
     are its candidates outside it, and the flag-1 ones among them block their (v, 0) in the same
-    layer (10 BDD operations per layer instead of 16: far lots 1.0–1.2× faster whole solves, 64² and 256², missions A and D).
+    layer (10 BDD operations per layer instead of 16: far lots 1.0–1.2× faster whole solves,
+    64² and 256², missions A and D).
     """
 
     def __init__(self, product: Any, region: Any, forward: bool = True, bound: int | None = None):

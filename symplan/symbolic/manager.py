@@ -83,8 +83,8 @@ class Manager:
             # autoref has no memory ceiling of its own: count its nodes against the same limit.
             self._max_nodes = (max_memory or DEFAULT_MAX_MEMORY) // AUTOREF_BYTES_PER_NODE
         self.counters = Counters()
-        #: renaming -> its equality chain and the renamed variables, or False (``let``)
-        self._equalities: dict[tuple[tuple[str, str], ...], Any] = {}
+        #: renaming -> its equality chain and the renamed variables, or None (``let``)
+        self._equalities: dict[tuple[tuple[str, str], ...], tuple[Any, list[str]] | None] = {}
 
     @property
     def true(self) -> Any:
@@ -121,20 +121,20 @@ class Manager:
         """
         if self._and_exists is not None:
             key = tuple(renaming.items())
-            eq = self._equalities.get(key)
-            if eq is None:
-                eq = self._equalities[key] = self._equality(renaming)
-            if eq is not False:
+            if key not in self._equalities:
+                self._equalities[key] = self._equality(renaming)
+            eq = self._equalities[key]
+            if isinstance(eq, tuple):
                 return self._and_exists(u, eq[0], eq[1])
         return self.bdd.let(renaming, u)
 
-    def _equality(self, renaming: dict[str, str]) -> tuple[Any, list[str]] | bool:
-        """Return (⋀ a ↔ b, the a's) when that chain is small, else False (rename by composition)."""
+    def _equality(self, renaming: dict[str, str]) -> tuple[Any, list[str]] | None:
+        """Return (⋀ a ↔ b, the a's) when that chain is small, else None (rename by composition)."""
         if set(renaming) & set(renaming.values()) or len(set(renaming.values())) != len(renaming):
-            return False
+            return None
         level = self.bdd.level_of_var
         if any(abs(level(a) - level(b)) > 2 for a, b in renaming.items()):
-            return False  # not beside each other: the chain may grow exponentially
+            return None  # not beside each other: the chain may grow exponentially
         eq = self.bdd.true
         for a, b in renaming.items():
             eq &= self.bdd.var(a).equiv(self.bdd.var(b))

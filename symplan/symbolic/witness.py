@@ -220,12 +220,14 @@ def lasso_costs(p: Product, prefix: list[State], suffix: list[State]) -> tuple[i
     """
     run = prefix + suffix + suffix
     times = [0]
+    weights: dict[tuple[State, State], int | None] = {}  # the suffix's edges twice: each looked up once
     for a, b in zip(run, run[1:] + [suffix[0]]):
-        w = p.edge_weight(a, b)
+        w = weights[a, b] = weights[a, b] if (a, b) in weights else p.edge_weight(a, b)
         if w is None:
             raise RuntimeError("internal error: the witness is not a path of the product")
         times.append(times[-1] + w)
-    hits = [i for i, s in enumerate(run) if p.contains(p.pi, s)]
+    on_pi = {s: p.contains(p.pi, s) for s in set(run)}
+    hits = [i for i, s in enumerate(run) if on_pi[s]]
     gaps = [(i, times[j] - times[i]) for i, j in zip(hits, hits[1:])]
     first_cycle = len(prefix)
     cycle_gaps = [g for i, g in gaps if first_cycle <= i < first_cycle + len(suffix)]
