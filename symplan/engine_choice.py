@@ -15,8 +15,8 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
    engine 1.1–1.8× faster (two runs) at 256² (missions A, B, D, F), as fast at 512² (A, 13.3 s
-   against 12.6 s, with 2.2 GB against 0.2 GB); far lots, the crossover between 2 and 3 million product states (the
-   constant's comment);
+   against 12.6 s, with 2.2 GB against 0.2 GB); far lots, the crossover between 64² and 128² (115,000
+   and 197,000 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
@@ -73,11 +73,13 @@ STARTUP_PRODUCT = 10_000
 #: at 512² it was as fast on mission A (13.3 s against 12.6 s) but needed 2.2 GB against 0.2 GB.
 GRID_EXPLICIT_STATES = 262_144
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
-#: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. The crossover
-#: follows the product, not the side (first solves, explicit build included): at 256² the
-#: explicit engine was 1.2× faster on mission A (786,432 product states) and 1.0–1.6× on D
-#: (1,835,008); at 512² 1.5× slower on A (3.1 M) — and its memory grows with the product.
-FAR_LOTS_PRODUCT_LIMIT = 2_000_000
+#: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. First solves,
+#: explicit build included, same runs (benchmarks/README.md, "Far lots"): at 64² the explicit
+#: engine was 1.6× faster on mission A (49,152 product states) and 2.0× on D (114,688); at 128²
+#: 1.2× slower on A (196,608) and 1.8× on D (458,752), and slower still beyond (2.4–4.9× at
+#: 256²–512²). The symbolic engine's time grows with the optimal cost (~N cost layers), the
+#: explicit one's with the product (~N²), so the crossover lies between those two products.
+FAR_LOTS_PRODUCT_LIMIT = 150_000
 #: The product (states × Büchi states) up to which such a grid goes to the explicit engine: a
 #: grid's reachable product is a fraction of the full one (each lane's lot), so its memory per full
 #: product state is below a JSON system's — at 256² missions A–F (0.79–3.7 M product states) took
