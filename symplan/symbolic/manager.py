@@ -147,13 +147,14 @@ class Manager:
         return int(self.bdd.count(u, nvars=nvars))
 
     def pick(self, u: Any, care_vars: Iterable[str]) -> dict[str, bool]:
-        """Return one satisfying assignment of ``u`` that fixes every variable of ``care_vars`` (and of its support).
+        """Return one satisfying assignment of ``u`` fixing every variable of ``care_vars`` (and some of its support).
 
-        With CUDD: one walk from the root to the constant true, the else branch first, every
-        variable off the path false — the least assignment in the variable order among those of
-        the walk. dd's ``pick_iter`` enumerates minterms in Python and computes the support
-        first: 4–8× the CPU, and the witness picks once per state of the run (most of its time
-        on far lots).
+        With CUDD: one walk from the root to the constant true, the else branch first wherever it
+        is not empty; the assignment fixes the walk's variables and ``care_vars`` (those off the
+        path false), and any values of the variables it leaves out satisfy ``u``. dd's
+        ``pick_iter`` enumerates minterms in Python after computing the support: 5–10× the CPU
+        per pick (160–360 µs against ~30 µs, profiled on far lots 64²–128²),
+        and the witness picks once per state of the run (most of its time on far lots).
         """
         if self._and_exists is not None:
             return self._walk(u, care_vars)
