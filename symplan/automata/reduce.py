@@ -36,6 +36,7 @@ from ..ltl.syntax import (
 )
 from .bddvars import aux, prop_index, prop_of_var
 from .buchi import Buchi
+from .components import sccs
 from .limits import Work
 from .simulation import SimulationMemo, TooCostly, simulation_classes
 
@@ -296,52 +297,6 @@ def merge_parallel(g: Graph) -> Graph:
         if label != g.bdd.false
     )
     return replace(g, edges=edges)
-
-
-def sccs(n: int, succ: list[list[int]]) -> list[int]:
-    """Return the SCC index of each state (Tarjan, iterative)."""
-    index = [-1] * n
-    low = [0] * n
-    comp = [-1] * n
-    on_stack = [False] * n
-    stack: list[int] = []
-    counter = 0
-    ncomp = 0
-    for root in range(n):
-        if index[root] >= 0:
-            continue
-        work = [(root, 0)]
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on_stack[root] = True
-        while work:
-            v, i = work[-1]
-            if i < len(succ[v]):
-                work[-1] = (v, i + 1)
-                w = succ[v][i]
-                if index[w] < 0:
-                    index[w] = low[w] = counter
-                    counter += 1
-                    stack.append(w)
-                    on_stack[w] = True
-                    work.append((w, 0))
-                elif on_stack[w]:
-                    low[v] = min(low[v], index[w])
-            else:
-                work.pop()
-                if work:
-                    u = work[-1][0]
-                    low[u] = min(low[u], low[v])
-                if low[v] == index[v]:
-                    while True:
-                        w = stack.pop()
-                        on_stack[w] = False
-                        comp[w] = ncomp
-                        if w == v:
-                            break
-                    ncomp += 1
-    return comp
 
 
 def scc_info(g: Graph) -> tuple[list[int], list[bool]]:

@@ -151,7 +151,8 @@ class CounterGraph:
 
     def fair(self, domain: Any, warm: Any = None) -> Any:
         """Return W(τ) inside ``domain``, iterating from ``warm`` (a larger threshold's W there) when given."""
-        return fair_states(self, domain if warm is None else warm & domain, [self.p.accepting])
+        return fair_states(self, domain if warm is None else warm & domain, [self.p.accepting],
+                           stages=[self.p.acceptance_stages])
 
 
 class CounterParts:

@@ -18,18 +18,37 @@ def reachable(g: Any, init: Any) -> Any:
     return ForwardSearch(g, init).all()
 
 
-def until(g: Any, stay: Any, target: Any) -> Any:
-    """Return E[stay U target]: states with a path through ``stay`` into ``target``."""
+def until(g: Any, stay: Any, target: Any, stages: Sequence[Any] = ()) -> Any:
+    """Return E[stay U target]: states with a path through ``stay`` into ``target``.
+
+    ``stages`` (optional) are disjoint groups of states to saturate one after the other before
+    the whole of ``stay``: the answer is the same in any order, since this is a least fixpoint
+    and the last saturation over ``stay`` completes it. The order pays when a path from a group
+    toward the target leaves it only for groups listed before it (``Product.acceptance_stages``:
+    the automaton's components, those nearer F first). Then each group is searched once, and its
+    rings measure the distance to the groups already done, never a sum of distances through all
+    of them — the rings of one breadth-first search over a team relate every robot's
+    progress through the automaton's stages (three robots on 8×8: 8 s of CPU against 0.2 s for
+    the stages, the same set); the last saturation then finds nothing.
+    """
+    y = target
+    for part in stages:
+        y = _saturate(g, stay & part, y)
+    return _saturate(g, stay, y)
+
+
+def _saturate(g: Any, region: Any, y: Any) -> Any:
+    """Return μX. y ∪ (region ∧ Pre(X)) by rings, the first ring being ``y`` itself."""
     mgr = g.mgr
-    # The new ring is stay ∧ Pre(u) ∧ ¬y for any u between the newest ring and y: an older
-    # ring's predecessors in ``stay`` are in ``y`` already. The smaller BDD of the two is imaged:
+    # The new ring is region ∧ Pre(u) ∧ ¬y for any u between the newest ring and y: an older
+    # ring's predecessors in ``region`` are in ``y`` already. The smaller BDD of the two is imaged:
     # on unstructured systems the ring (2-3x fewer seconds per image than y), on teams and grids
     # often y, whose rings relate every robot's distance and get 2-10x larger than y (a team of
     # three on 4×4: fair states 3.3 -> 1.7 s CPU).
-    y = ring = target
+    ring = y
     while ring != mgr.false:
         mgr.counters.fixpoint_iterations += 1
-        ring = stay & g.pre(_smaller(ring, y)) & ~y
+        ring = region & g.pre(_smaller(ring, y)) & ~y
         y |= ring
     return y
 
@@ -39,19 +58,20 @@ def _smaller(a: Any, b: Any) -> Any:
     return b if len(b) < len(a) else a
 
 
-def fair_states(g: Any, within: Any, conditions: Sequence[Any]) -> Any:
+def fair_states(g: Any, within: Any, conditions: Sequence[Any], stages: Sequence[Sequence[Any]] = ()) -> Any:
     """Return the states of ``within`` with a path inside ``within`` visiting each condition infinitely often.
 
     Emerson–Lei: νZ. Z ∧ ⋀_A EX E[Z U (Z ∧ A)]. Over {F, S} it answers "is there any run at
     all" before a threshold search starts, and every state of an accepting run lies in it.
+    ``stages[i]``, when given, is the saturation order of ``until`` toward condition ``i``.
     """
     mgr = g.mgr
     z = within
     while True:
         mgr.counters.fixpoint_iterations += 1
         z_new = z
-        for a in conditions:
-            z_new &= g.pre(until(g, z, z & a))
+        for i, a in enumerate(conditions):
+            z_new &= g.pre(until(g, z, z & a, stages[i] if i < len(stages) else ()))
         if z_new == z:
             mgr.observe(z)
             return z

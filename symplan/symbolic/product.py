@@ -16,13 +16,14 @@ from typing import Any
 from ..automata.buchi import Buchi
 from ..ltl.syntax import Formula, is_propositional
 from ..errors import ModelError
+from ..automata.components import sccs
 from .automaton import BuchiEncoding
 from .encoding import SystemEncoding, formula_bdd
 from .fixpoints import reachable
 from .layout import BUCHI, Layout
 from .manager import Manager
 
-__all__ = ["Product"]
+__all__ = ["Product", "acceptance_stages"]
 
 
 class Product:
@@ -71,6 +72,9 @@ class Product:
         self.valid = valid
         self.initial = system.initial(layout) & buchi.initial & valid
         self.accepting = buchi.accepting & valid & ~silent
+        #: the automaton's states grouped for the fair states' search toward F (``acceptance_stages``),
+        #: for a system of independent components (``SystemEncoding.components``); else none
+        self.acceptance_stages = acceptance_stages(automaton, layout) if system.components > 1 else ()
         self.pi = formula_bdd(bdd, pi, label) & valid & ~silent
         #: nodes of the per-weight partitions, shared nodes once: what the cost-layered searches image
         self.relation_nodes = mgr.shared_nodes(parts.values())
@@ -111,6 +115,34 @@ class Product:
     def contains(self, u: Any, p: tuple[int, ...]) -> bool:
         """Tell whether the concrete state ``p`` is in the set ``u``."""
         return self.layout.cube(p) & u != self.mgr.false
+
+
+def acceptance_stages(automaton: Buchi, layout: Layout) -> tuple[Any, ...]:
+    """Return the automaton's states in groups, the order in which ``fixpoints.until`` saturates toward F.
+
+    First F, then the strongly connected components of the automaton with F's states taken out,
+    those nearer F first (Tarjan's reverse topological order). A path toward F moves, until it
+    reaches F, only among non-F states along the automaton's edges: from a component into itself
+    or into one listed before it. Each group is a set over the Büchi field's ``cur`` bits.
+    """
+    n = automaton.num_states
+    accepting = automaton.accepting
+    succ = [[] if b in accepting else sorted({d for _, d in automaton.out_edges[b] if d not in accepting})
+            for b in range(n)]
+    comp = sccs(n, succ)
+    groups: dict[int, list[int]] = {}
+    for b in range(n):
+        if b not in accepting:
+            groups.setdefault(comp[b], []).append(b)
+    cur = layout.cur(BUCHI)
+    out = []
+    for members in [sorted(accepting), *(groups[c] for c in sorted(groups))]:
+        u = layout.bdd.false
+        for b in members:
+            u |= cur.eq_const(b)
+        if u != layout.bdd.false:
+            out.append(u)
+    return tuple(out)
 
 
 class _SystemGraph:

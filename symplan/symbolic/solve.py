@@ -135,7 +135,7 @@ class _Solver:
             self.system_reachable = mgr.count(system_reach & ~p.silent, len(self.layout.system_cur_vars))
             within = within & system_reach
             self._lap("system_reach")
-        fair = fair_states(p, within, [p.accepting, p.pi])
+        fair = fair_states(p, within, [p.accepting, p.pi], stages=[p.acceptance_stages])
         self._lap("fair")
         # The states the initial ones reach, explored only as far as the probes ask.
         reach = self.forward = ForwardSearch(p, p.initial)

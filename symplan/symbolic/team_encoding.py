@@ -218,6 +218,10 @@ class TeamEncoding(SystemEncoding):
         # cost more than one forward fixpoint over the team relation plus fair ones inside it.
         return True
 
+    @property
+    def components(self) -> int:
+        return len(self.members)
+
     def valid(self, layout: Layout) -> Any:
         u = layout.bdd.true
         for m in self.members:
