@@ -15,8 +15,8 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
    engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one as fast or
-   faster from 64² on (three runs at 64² and 128²: 0.7–1.6×; two runs: 1.5–2.8× at 256²,
-   2.5–5.8× at 512²; missions A, B, D, F); far lots, the crossover between 64² and 128² (115,000
+   faster from 64² on (four runs at 64² and 128²: 0.7–1.6×; three runs: 1.4–3.0× at 256²,
+   2.5–5.9× at 512²; missions A, B, D, F); far lots, the crossover between 64² and 128² (115,000
    and 197,000 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
@@ -72,8 +72,8 @@ STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
 #: (rule 2): 32² (4,096 states), where the explicit engine (the grid's build included) was 1.4–1.8×
 #: faster (missions A, B, D, F; 0.01–0.06 s against 0.02–0.09 s). From 64² (16,384 states) the
-#: symbolic engine was as fast or faster in three runs (0.7–1.6× at 64² and 128²; the one 0.7 was
-#: 0.55 s against 0.38 s on mission D at 128², 0.97 in the two others), and 1.5–5.8× faster at
+#: symbolic engine was as fast or faster in four runs (0.7–1.6× at 64² and 128²; the one 0.7 was
+#: 0.55 s against 0.38 s on mission D at 128², 0.90–0.97 in the others), and 1.4–5.9× faster at
 #: 256²–512², since its counter's bits sit on top of the order.
 GRID_EXPLICIT_STATES = 4_096
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
