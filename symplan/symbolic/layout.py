@@ -25,7 +25,7 @@ sets without the counter (one per value, shared), and the counter's relation a d
 (k, k′) over the per-weight partitions themselves; the images split by counter value at the top
 instead of merging counter sub-graphs below every product path. Measured against the counter
 below everything (same run, aperiodic grids, missions A and D, every cost mode): whole solves
-1.9–2.3× faster (1024×1024 mission D 10.5 → 4.8 s), unstructured systems 1.0–1.3×.
+1.7–2.4× faster (1024×1024 mission D 9.3 → 5.3 s, benchmarks/README.md), unstructured systems 0.9–1.5×.
 
 A field's bits as a bit vector (``Layout.cur(name)``) is a ``Vec``; its arithmetic lives in
 ``bitvec``.
