@@ -182,7 +182,7 @@ def _position(name: str, pos: Any) -> tuple[float, float]:
     try:
         x, y = pos
         xy = (_coordinate(x), _coordinate(y))
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an integer beyond any float
         raise ModelError(f"state {name!r}: pos {pos!r} is not two numbers [x, y]") from None
     return xy
 

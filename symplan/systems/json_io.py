@@ -27,6 +27,7 @@ from typing import Any
 from .. import numbers
 from ..errors import FormatError, ModelError
 from ..textfile import read_text
+from . import json_fast
 from .builder import DuplicateEdgeWarning, SystemBuilder, edge_name
 from .ts import WeightedTS
 
@@ -150,7 +151,12 @@ def _read_system(text: str, where: str) -> WeightedTS:
         raise ModelError(f"{where}: state {_duplicates(states_obj)[0]!r}: duplicate state")
     if not isinstance(edges, list):
         raise FormatError("'edges' must be a list of {\"from\", \"to\", \"weight\"} objects", where)
+    ts = json_fast.build(initial, states, edges)  # a file in the usual spelling, checked in bulk
+    return ts if ts is not None else _read_items(initial, states, edges, where)
 
+
+def _read_items(initial: str, states: tuple[tuple[str, Any], ...], edges: list[Any], where: str) -> WeightedTS:
+    """Read the system item by item: any spelling the format allows, and the first fault named."""
     builder = SystemBuilder()
     try:
         for name, spec in states:

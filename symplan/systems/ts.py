@@ -55,10 +55,13 @@ class WeightedTS:
         if not isinstance(self.initial, int) or not 0 <= self.initial < n:
             raise ModelError(f"initial state index {self.initial!r} is out of range")
         index = self._index
-        for i, name in enumerate(self.names):
-            if name in index:
-                raise ModelError(f"state {name!r}: duplicate state")
-            index[name] = i
+        index.update(zip(self.names, range(n)))
+        if len(index) != n:  # a name given twice: name the first one seen again
+            seen: set[str] = set()
+            for name in self.names:
+                if name in seen:
+                    raise ModelError(f"state {name!r}: duplicate state")
+                seen.add(name)
         prev = (-1, -1)
         has_out = [False] * n
         checked: set[int] = set()  # ids of the weights seen: systems share a few weight objects
@@ -77,9 +80,9 @@ class WeightedTS:
                 checked.add(id(w))
             prev = (src, dst)
             has_out[src] = True
-        for i, ok in enumerate(has_out):
-            if not ok:
-                raise ModelError(f"state {self.names[i]!r} has no outgoing edge (the system must be non-blocking)")
+        if not all(has_out):
+            name = self.names[has_out.index(False)]
+            raise ModelError(f"state {name!r} has no outgoing edge (the system must be non-blocking)")
 
     # -- lookups ---------------------------------------------------------------------------
     @property
