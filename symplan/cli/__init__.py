@@ -10,37 +10,65 @@ disk, ``> /dev/full``) is an error like any other: one line on stderr, exit 2; a
 closed the pipe early (``| head``) ends the command quietly with exit 141 (128 + SIGPIPE).
 
 Each subcommand is a module of this package with ``NAME``, ``HELP``, ``add(parser)`` and
-``run(args, out) -> exit code``, listed in ``COMMANDS``; ``frame`` holds what they share. Only
-this package prints and exits; the library raises.
+``run(args, out) -> exit code``, named in ``NAMES`` (``COMMANDS`` are the modules); ``frame``
+holds what they share. A command line imports only the module of its command (``symplan
+translate`` needs neither the sweeps' pools nor the simulator's progress bars). Only this
+package prints and exits; the library raises.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import io
 import sys
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 from ..errors import Infeasible, LTLSyntaxError, SymplanError, VerificationError
 from ..memory import out_of_memory
-from . import bench, cases, examples, mdp, plan, road, simulate, team, translate
 from .frame import Output, Parser, UsageError, emit, fail
 
-__all__ = ["main", "build_parser", "COMMANDS"]
+__all__ = ["main", "build_parser", "COMMANDS", "NAMES"]
 
-#: The subcommands, in the order ``symplan --help`` lists them.
-COMMANDS = (translate, plan, team, mdp, bench, cases, road, simulate, examples)
+#: The subcommands, in the order ``symplan --help`` lists them: each the module ``symplan.cli.NAME``.
+NAMES = ("translate", "plan", "team", "mdp", "bench", "cases", "road", "simulate", "examples")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the ``symplan`` argument parser with every subcommand."""
+def command(name: str) -> ModuleType:
+    """Return the module of the subcommand ``name`` (imported on first use)."""
+    return importlib.import_module(f"{__name__}.{name}")
+
+
+if TYPE_CHECKING:
+    COMMANDS: tuple[ModuleType, ...]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "COMMANDS":  # the modules of every subcommand, in NAMES' order (imports them all)
+        return tuple(map(command, NAMES))
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """Return the ``symplan`` argument parser with every subcommand.
+
+    With ``only`` (one of ``NAMES``) the other subcommands are bare names, without their
+    arguments or help, and their modules are not imported: enough to parse a command line
+    that starts with ``only``.
+    """
     parser = Parser(
         prog="symplan",
         description="Optimal robot paths under LTL missions (Smith, Tůmová, Belta, Rus, IJRR 2011).",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
-    for command in COMMANDS:
-        command.add(sub.add_parser(command.NAME, help=command.HELP, description=command.HELP))
+    for name in NAMES:
+        if only is None or name == only:
+            module = command(name)
+            module.add(sub.add_parser(name, help=module.HELP, description=module.HELP))
+        else:
+            sub.add_parser(name)
     return parser
 
 
@@ -57,7 +85,9 @@ def _parse(argv: list[str], wants_json: bool, out: Output) -> argparse.Namespace
     text = io.StringIO()
     try:
         with contextlib.redirect_stdout(text):
-            return build_parser().parse_args(argv)
+            # A line that starts with a command is parsed by that command's arguments alone;
+            # anything else (--help, no command, a misspelt one) gets the whole parser.
+            return build_parser(argv[0] if argv and argv[0] in NAMES else None).parse_args(argv)
     except SystemExit as stop:  # argparse's --help prints and exits 0; every other complaint is a UsageError
         if stop.code not in (0, None):
             raise UsageError(text.getvalue().strip() or "bad usage") from None
@@ -76,8 +106,7 @@ def _run(argv: list[str], wants_json: bool, out: Output) -> int:
             return 0
         if args.command is None:
             raise UsageError("a command is required (symplan --help lists them)")
-        command = next(c for c in COMMANDS if args.command == c.NAME)
-        return command.run(args, out) or 0
+        return command(args.command).run(args, out) or 0
     except UsageError as err:
         return fail(out, wants_json, 2, "error", str(err))
     except Infeasible as err:

@@ -164,6 +164,22 @@ class _PlainSizes:
             kind = 0 if not good[comp[d]] else 1 if comp[d] != comp[s] else 2
             self.out[s].append((m, d, kind))
         self.mark_sets = {m for _, _, m, _ in g.edges}
+        self._moves: dict[tuple[int, ...], list[dict[int, int]]] = {}
+
+    def moves(self, order: Sequence[int]) -> list[dict[int, int]]:
+        """Return ``moves[level][m]``: the level after an edge inside a component carrying ``m``.
+
+        Worked out once per order (both entry policies size it) from the mark sets on edges
+        (there may be 2^n others).
+        """
+        key = tuple(order)
+        moves = self._moves.get(key)
+        if moves is None:
+            n = self.n
+            renamed = {m: sum(1 << i for i, k in enumerate(key) if m >> k & 1) for m in self.mark_sets}
+            moves = self._moves[key] = [
+                {m: _next_level(level, r, n) for m, r in renamed.items()} for level in range(n + 1)]
+        return moves
 
     def size(self, order: Sequence[int], enter: bool) -> int:
         """Return the number of states ``degeneralize`` would build for this order and policy.
@@ -171,15 +187,13 @@ class _PlainSizes:
         Spends one step of ``work`` per edge of ``g`` and per edge visited.
         """
         n, max_states, out = self.n, self.max_states, self.out
-        # Renamed mark sets, only those on edges (there may be 2^n others).
-        table = {m: sum(1 << i for i, k in enumerate(order) if m >> k & 1) for m in self.mark_sets}
+        moves = self.moves(order)
         self.work.spend(len(self.g.edges))
         entry = n if enter else 0
         levels = n + 1
         seen = bytearray(self.g.num_states * levels)  # s * levels + level
         first_level: dict[int, int] = {}
         queue: list[tuple[int, int]] = []
-        step: dict[int, int] = {}  # level << n | renamed marks -> next level
         for s, good in self.good_initial:
             level = entry if good else 0
             if not seen[s * levels + level]:
@@ -192,17 +206,15 @@ class _PlainSizes:
         while k < len(queue):
             s, level = queue[k]
             edges = out[s]
+            move = moves[level]
             self.work.spend(len(edges))
             for m, d, kind in edges:
-                if kind == 0:
-                    j = 0
+                if kind == 2:
+                    j = move[m]
                 elif kind == 1:
                     j = first_level.get(d, entry)
                 else:
-                    r = level << n | table[m]
-                    j = step.get(r, -1)
-                    if j < 0:
-                        j = step[r] = _next_level(level, table[m], n)
+                    j = 0
                 key = d * levels + j
                 if not seen[key]:
                     if len(queue) >= max_states:
