@@ -9,8 +9,9 @@ rewrites and the translator use.
 
 from __future__ import annotations
 
+import inspect
 import re
-from dataclasses import dataclass
+from dataclasses import FrozenInstanceError
 from typing import Any, TypeVar, dataclass_transform
 from collections.abc import Iterable, Iterator
 
@@ -71,21 +72,42 @@ _F = TypeVar("_F", bound="Formula")
 
 @dataclass_transform(frozen_default=True, eq_default=False)
 def _node(cls: type[_F]) -> type[_F]:
-    """Make ``cls`` a frozen dataclass node with the cached structural hash."""
-    check = cls.__dict__.get("__post_init__")
+    """Make ``cls`` an immutable node with the cached structural hash, its fields its annotations.
 
-    def post_init(self: Any) -> None:
+    What ``dataclass(frozen=True, slots=True)`` would make — ``__init__`` (then the class's
+    ``__post_init__`` check), ``__repr__``, slots, no assignment, pickling — written out once
+    here: making fifteen dataclasses took ~10 ms, a twentieth of a whole ``symplan translate``
+    process (benchmarks/startup.md).
+    """
+    fields = tuple(inspect.get_annotations(cls))  # its own, in order (not its bases')
+    check = cls.__dict__.get("__post_init__")
+    name = cls.__qualname__
+
+    def __init__(self: Any, *values: Any) -> None:
+        if len(values) != len(fields):
+            raise TypeError(f"{name}() takes {len(fields)} argument(s) ({', '.join(fields)}), not {len(values)}")
+        for field, value in zip(fields, values):
+            object.__setattr__(self, field, value)
         if check is not None:
             check(self)
         # Hash eagerly, children first: a deep formula never hashes by deep recursion.
         self._cached_hash()
 
-    cls.__post_init__ = post_init  # type: ignore[attr-defined]
-    cls = dataclass(frozen=True, slots=True, eq=False, repr=True)(cls)
-    cls.__hash__ = Formula._cached_hash  # type: ignore[method-assign, assignment]
-    cls.__eq__ = Formula._eq  # type: ignore[method-assign, assignment]
-    cls._key = lambda self: tuple(getattr(self, f) for f in cls.__dataclass_fields__)  # type: ignore[method-assign, attr-defined]
-    return cls
+    def __repr__(self: Any) -> str:
+        return f"{name}({', '.join(f'{field}={getattr(self, field)!r}' for field in fields)})"
+
+    namespace = {k: v for k, v in cls.__dict__.items() if k not in ("__dict__", "__weakref__")}
+    namespace.update(
+        __slots__=fields, __match_args__=fields, __init__=__init__, __repr__=__repr__,
+        __hash__=Formula._cached_hash, __eq__=Formula._eq, __setattr__=_frozen, __delattr__=_frozen,
+        __reduce__=lambda self: (type(self), self._key()),
+        _key=lambda self: tuple([getattr(self, field) for field in fields]),
+    )
+    return type(cls.__name__, cls.__bases__, namespace)  # a new class: slots cannot be added to one
+
+
+def _frozen(self: Any, name: str, *value: Any) -> None:
+    raise FrozenInstanceError(f"cannot assign to field {name!r}" if value else f"cannot delete field {name!r}")
 
 
 @_node
