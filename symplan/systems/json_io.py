@@ -19,6 +19,7 @@ from __future__ import annotations
 import functools
 import gc
 import json
+import math
 import os
 import warnings
 from decimal import Decimal
@@ -259,20 +260,23 @@ def dumps_system(ts: WeightedTS) -> str:
     def text(value: Any) -> str:
         return json.dumps(value, ensure_ascii=False)
 
+    def point(xy: tuple[float, float]) -> str:
+        x, y = xy  # finite floats are spelt by JSON as by repr, without a call into json
+        finite = type(x) is float and type(y) is float and math.isfinite(x) and math.isfinite(y)
+        return f"[{x!r}, {y!r}]" if finite else text(list(xy))
+
     names = [text(n) for n in ts.names]
-    weights: dict[Any, str] = {}  # few distinct weights: spell each once
-    for _, _, w in ts.edges:
-        if w not in weights:
-            weights[w] = numbers.dumps(w)
+    # Systems share a few weight objects and label sets: spell each once (weights by identity,
+    # as hashing a Fraction per edge would cost more than the spelling).
+    weights = {key: numbers.dumps(w) for key, w in {id(w): w for _, _, w in ts.edges}.items()}
+    labels = {label: text(sorted(label)) for label in set(ts.labels)}
     states = []
     for i, name in enumerate(names):
-        spec = f'{{"props": {text(sorted(ts.labels[i]))}'
         xy = None if ts.pos is None else ts.pos[i]
-        if xy is not None:
-            spec += f', "pos": {text(list(xy))}'
-        states.append(f"    {name}: {spec}}}")
+        where = "" if xy is None else f', "pos": {point(xy)}'
+        states.append(f'    {name}: {{"props": {labels[ts.labels[i]]}{where}}}')
     edges = [
-        f'    {{"from": {names[s]}, "to": {names[d]}, "weight": {weights[w]}}}' for s, d, w in ts.edges
+        f'    {{"from": {names[s]}, "to": {names[d]}, "weight": {weights[id(w)]}}}' for s, d, w in ts.edges
     ]
     return (
         f'{{\n  "initial": {names[ts.initial]},\n  "states": {{\n'

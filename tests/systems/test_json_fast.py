@@ -123,3 +123,23 @@ def test_every_fault_or_unusual_spelling_is_left_to_the_careful_reader(text):
             assert str(caught.value) == str(err)
         else:  # another spelling of a valid system: the same system either way
             assert json_io.read_system(text, "t.json") == expected
+
+
+def test_the_writer_spells_positions_and_labels_as_json_does():
+    from fractions import Fraction
+
+    from symplan.systems.ts import WeightedTS
+
+    pos = ((-0.0, 1e-300), (1e20, 2.5), None, (1, 0.5))  # the last as code may give it: an int
+    ts = WeightedTS(names=("a", "b", "c", "d"), initial=0,
+                    labels=(frozenset(), frozenset({"z", "y"}), frozenset({"z", "y"}), frozenset({"é"})),
+                    edges=((0, 1, Fraction(1)), (1, 2, Fraction(1, 3)), (2, 3, Fraction(5, 2)), (3, 0, Fraction(1))),
+                    pos=pos)  # type: ignore[arg-type]
+    lines = json_io.dumps_system(ts).splitlines()
+    assert lines[3:7] == ['    "a": {"props": [], "pos": [-0.0, 1e-300]},',
+                          '    "b": {"props": ["y", "z"], "pos": [1e+20, 2.5]},',
+                          '    "c": {"props": ["y", "z"]},',
+                          '    "d": {"props": ["é"], "pos": [1, 0.5]}']
+    assert lines[9:11] == ['    {"from": "a", "to": "b", "weight": 1},',
+                           '    {"from": "b", "to": "c", "weight": "1/3"},']
+    assert json_io.read_system(json_io.dumps_system(ts)) == ts
