@@ -41,8 +41,10 @@ COMMANDS = {
     "import symplan.cli": ["-c", "import symplan.cli"],
     "symplan --help": ["-m", "symplan", "--help"],
     "symplan translate -f <case E>": ["-m", "symplan", "translate", "-f", CASE_E],
+    "symplan plan testbed case A (default: --engine auto)": ["-m", "symplan", "plan", TESTBED,
+                                                             "-f", "GF (g1 | g2 | g3)", "--pi", "u1 | u2"],
     "symplan plan testbed case A (symbolic)": ["-m", "symplan", "plan", TESTBED, "-f", "GF (g1 | g2 | g3)",
-                                               "--pi", "u1 | u2"],
+                                               "--pi", "u1 | u2", "--engine", "symbolic"],
     "symplan plan testbed case A (explicit)": ["-m", "symplan", "plan", TESTBED, "-f", "GF (g1 | g2 | g3)",
                                                "--pi", "u1 | u2", "--engine", "explicit"],
 }
