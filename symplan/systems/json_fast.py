@@ -57,13 +57,13 @@ def build(initial: Any, states: tuple[tuple[str, Any], ...], edges: list[Any]) -
         return WeightedTS(names=names, initial=index[initial], labels=labels, edges=tuple(triples), pos=pos)
     except ModelError:
         pass
-    if len(set(edge[:2] for edge in triples)) != len(triples):
-        return None  # parallel edges: the careful reader keeps the cheapest and warns
-    triples.sort()  # unique pairs: the weights are never compared
+    # Edges in another order. Sorted, parallel edges would be side by side, and WeightedTS
+    # refuses them too: the careful reader keeps the cheapest and warns.
+    triples.sort()
     try:
         return WeightedTS(names=names, initial=index[initial], labels=labels, edges=tuple(triples), pos=pos)
     except ModelError:
-        return None  # a state with no outgoing edge: the careful reader names it
+        return None  # parallel edges, or a state with no outgoing edge
 
 
 def _states(states: tuple[tuple[str, Any], ...]) -> tuple[tuple[frozenset[str], ...], Any]:
