@@ -143,3 +143,13 @@ def test_the_writer_spells_positions_and_labels_as_json_does():
     assert lines[9:11] == ['    {"from": "a", "to": "b", "weight": 1},',
                            '    {"from": "b", "to": "c", "weight": "1/3"},']
     assert json_io.read_system(json_io.dumps_system(ts)) == ts
+
+
+def test_what_symplan_writes_and_ships_takes_the_fast_path():
+    from symplan.systems.grid import grid_system
+    from symplan.workloads.data import shipped_file
+
+    for text in (json_io.dumps_system(grid_system(4)), shipped_file("testbed/ts.json").read_text(encoding="utf-8"),
+                 shipped_file("fig2.json").read_text(encoding="utf-8")):
+        assert json_fast.build(*parsed(text)) == careful(text)
+        assert json_fast.build(*parsed(text)) is not None
