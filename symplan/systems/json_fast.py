@@ -3,8 +3,8 @@
 ``read_system`` parses a file with every object as the tuple of its ``(key, value)`` pairs. When
 every state is ``{"props": [...], "pos": [x, y]}`` (``pos`` optional) and every edge is
 ``{"from", "to", "weight"}``, keys in that order (as ``dumps_system`` writes them), ``build``
-reads the states in one loop and the edges in another, with no call per item: each distinct
-label list, coordinate and weight is converted once and then looked up. Anything else — a
+reads the states in one loop and the edges in another, calling no Python function per item:
+each distinct label list, coordinate and weight is checked and converted once, then looked up. Anything else — a
 fault, a comment, another key order, parallel edges — makes ``build`` return ``None``, and the
 reader walks the file item by item, which finds the first fault and names its place; so this
 path accepts only what that walk accepts, builds the same system, and decides nothing but the

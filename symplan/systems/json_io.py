@@ -152,7 +152,7 @@ def _read_system(text: str, where: str) -> WeightedTS:
         raise ModelError(f"{where}: state {_duplicates(states_obj)[0]!r}: duplicate state")
     if not isinstance(edges, list):
         raise FormatError("'edges' must be a list of {\"from\", \"to\", \"weight\"} objects", where)
-    ts = json_fast.build(initial, states, edges)  # a file in the usual spelling, checked in bulk
+    ts = json_fast.build(initial, states, edges)  # the usual spelling, fast; else None
     return ts if ts is not None else _read_items(initial, states, edges, where)
 
 
