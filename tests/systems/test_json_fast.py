@@ -153,3 +153,31 @@ def test_what_symplan_writes_and_ships_takes_the_fast_path():
                  shipped_file("fig2.json").read_text(encoding="utf-8")):
         assert json_fast.build(*parsed(text)) == careful(text)
         assert json_fast.build(*parsed(text)) is not None
+
+
+ODD_VALUES = [True, False, None, "", "x", "-1", "1/0", "0.0", 0, -1, 0.0, -0.0, 1e300, 10**400, [], [1], [1, 2, 3],
+              ["a", ""], {}, {"x": 1}, [[0, 1]], ["p"], [0, 1], 2.5, "2.5", " 3 ", "1/3"]
+
+
+@pytest.mark.parametrize("seed", range(150))
+def test_a_mutated_file_is_read_fast_only_into_what_the_careful_reader_reads(seed):
+    rng = random.Random(seed)
+    doc = json.loads(usual(rng))
+    for _ in range(rng.randint(1, 2)):  # replace one value somewhere with an odd one
+        where = rng.choice(["state", "edge"])
+        if where == "state":
+            spec = doc["states"][rng.choice(list(doc["states"]))]
+            spec[rng.choice(["props", "pos"])] = rng.choice(ODD_VALUES)
+        else:
+            edge = rng.choice(doc["edges"])
+            edge[rng.choice(["from", "to", "weight"])] = rng.choice(ODD_VALUES + list(doc["states"]))
+    text = json.dumps(doc)
+    fast = json_fast.build(*parsed(text))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DuplicateEdgeWarning)
+        try:
+            slow = careful(text)
+        except SymplanError:
+            assert fast is None
+            return
+    assert fast is None or (fast == slow and fast.pos == slow.pos)
