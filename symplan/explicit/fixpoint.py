@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import Infeasible, ResourceLimit
-from .dial import INF, Csr, Dial
+from .dial import INF, Csr, Dial, Labels, stop_codes
 from .product import Product
 
 __all__ = ["FixpointSearch", "Fair", "Walk"]
@@ -76,11 +76,13 @@ class FixpointSearch:
         self.n = n
         self.s_vertices = np.flatnonzero(prod.pi).astype(np.int64)
         self.ns = ns = len(self.s_vertices)
-        self.stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**31 else np.int64)
-        self.stop_index[self.s_vertices] = np.arange(ns)
-        self.accepting = prod.accepting.astype(np.uint8)
+        stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**30 else np.int64)
+        stop_index[self.s_vertices] = np.arange(ns)
+        # each vertex's S-index and acceptance in one int32 (``dial.stop_codes``): one gather per edge
+        self.code = stop_codes(stop_index, prod.accepting)
+        del stop_index
         table = prod.weight_table
-        most = int(table[-1]) if len(table) else 1
+        self.most = most = int(table[-1]) if len(table) else 1
         self.forward = Csr(prod.indptr, prod.indices, prod.weight_index, table)
         rev_indptr, sources, rev_index = prod.reverse()
         self.backward = Csr(rev_indptr, sources, rev_index, table)
@@ -93,11 +95,19 @@ class FixpointSearch:
         self.probes = 0
         self.horizon = 0  # searches run at least this far (``_search``)
         self._cache: dict[tuple[bool, bytes], tuple[int, np.ndarray]] = {}
-        self._scratch: tuple[np.ndarray, np.ndarray] | None = None
+        # one array of best costs for every backward search, one after the other (each clears it),
+        # and one for the witness's forward searches (each resets what it wrote)
+        self._backward_labels = Labels(n, self.upper, most)
+        self._forward_labels: Labels | None = None
+
+    def stop_of(self, vertices: np.ndarray | int) -> np.ndarray:
+        """Return the S-index of each S-state among ``vertices``."""
+        return np.asarray(self.code[vertices] >> 1, dtype=np.int64)
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
-        return Dial(graph, self.stop_index, self.ns, self.accepting if flagged else None, bound, keep_pred)
+        self._backward_labels.clear()
+        return Dial(graph, self.code, self.ns, flagged, bound, keep_pred, labels=self._backward_labels)
 
     def _count(self, d: Dial, before: int) -> None:
         self.steps += d.steps - before
@@ -226,13 +236,16 @@ class FixpointSearch:
         return hi, data_hi
 
     # -- the witness ------------------------------------------------------------------------
+    def _scratch(self) -> Labels:
+        """The forward searches' shared best costs (a walk runs many small searches: one array for all)."""
+        if self._forward_labels is None:
+            self._forward_labels = Labels(self.n, self.upper, self.most)
+        return self._forward_labels
+
     def segment(self, a: int, tau: int, targets: np.ndarray, through_f: bool) -> tuple[list[int], int]:
         """Return a least-cost segment ≤ τ from S-index ``a`` into the mask ``targets`` (meeting F if asked)."""
-        if self._scratch is None:  # a walk runs many small searches: one array of costs for all
-            self._scratch = (np.full(2 * self.n, INF, dtype=np.int64), np.empty(2 * self.n, dtype=np.int32))
         self.searches += 1
-        d = Dial(self.forward, self.stop_index, self.ns, self.accepting if through_f else None, tau,
-                 keep_pred=True, best=self._scratch[0], stamp=self._scratch[1])
+        d = Dial(self.forward, self.code, self.ns, through_f, tau, keep_pred=True, labels=self._scratch())
         try:
             d.seed(self.s_vertices[a : a + 1])
             d.run()
@@ -257,13 +270,16 @@ class FixpointSearch:
         own = np.flatnonzero(np.isin(at, np.asarray(sources)))
         if len(own):
             return [int(at[own[0]])], int(own[0])
-        stop = np.full(self.n, -1, dtype=np.int64)
-        stop[at[first]] = first
+        stop = np.full(self.n, -1, dtype=self.code.dtype)
+        stop[at[first]] = 2 * first
         self.searches += 1
-        d = Dial(self.forward, stop, k, None, self.upper, keep_pred=True)
-        d.seed(np.asarray(sources, dtype=np.int64))
-        d.run(nearest=True)
-        self._count(d, 0)
+        d = Dial(self.forward, stop, k, False, self.upper, keep_pred=True, labels=self._scratch())
+        try:
+            d.seed(np.asarray(sources, dtype=np.int64))
+            d.run(nearest=True)
+            self._count(d, 0)
+        finally:
+            d.release()
         cost = d.hit_cost(False)
         j = int(np.argmin(cost))
         if cost[j] >= INF:
@@ -283,7 +299,7 @@ class FixpointSearch:
                 seg, c = self.segment(a, lead_tau, (lead_in.rank >= 0) & (lead_in.rank < lead_in.rank[a]), False)
                 lead.append(seg)
                 costs.append(c)
-                a = int(self.stop_index[seg[-1]])
+                a = int(self.code[seg[-1]] >> 1)
         seen: dict[int, int] = {}
         segs: list[list[int]] = []
         while a not in seen:
@@ -295,7 +311,7 @@ class FixpointSearch:
                 seg, c = self.segment(a, fair.tau, (fair.rank >= 0) & (fair.rank < r), False)
             segs.append(seg)
             costs.append(c)
-            a = int(self.stop_index[seg[-1]])
+            a = int(self.code[seg[-1]] >> 1)
         k = seen[a]
         every = lead + segs
         return Walk(every[:k], every[k:], max(costs[:k], default=0), max(costs[k:]))

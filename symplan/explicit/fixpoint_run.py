@@ -38,8 +38,8 @@ def _first_visits(prod: Product, fs: FixpointSearch) -> tuple[np.ndarray, np.nda
     start = np.zeros(fs.ns, dtype=bool)
     cost = np.full(fs.ns, np.inf)
     if prod.pi[init].all():  # the initial states share q0: all of them carry π or none does
-        start[fs.stop_index[init]] = True
-        cost[fs.stop_index[init]] = 0
+        start[fs.stop_of(init)] = True
+        cost[fs.stop_of(init)] = 0
         return start, cost, lambda s: [int(fs.s_vertices[s])]
     n = prod.num_vertices
     # the product with the edges out of S removed: a path to an S-state then avoids S inside

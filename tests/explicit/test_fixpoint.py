@@ -140,3 +140,31 @@ def test_a_layer_of_dead_ends_with_many_distinct_weights():
         assert (table is None) == (fix is None)
         if fix is not None:
             assert KEY[mode](table) == KEY[mode](fix)
+
+
+@pytest.mark.parametrize("variant", ["rows", "slices", "costs", "int64"])
+def test_the_search_variants_give_the_same_plans(monkeypatch, variant):
+    """The backward searches list edges slot by slot, expand large buckets a slice at a time, split
+    width-1 buckets by weight class and keep int32 costs; each alternative (row by row, no
+    slices, a cost per edge, int64 costs) must give the same optimum and the very same lasso."""
+    from symplan.explicit import dial
+
+    cases = []
+    for seed in range(24):
+        rng = random.Random(5000 + seed)
+        system, automaton, pi = random_system(rng, 10, 80, 3), random_buchi(rng, 4), rng.choice(PIS)
+        for mode in ("suffix", "run", "lex"):
+            cases.append((seed, mode, system, automaton, pi, _solve(system, automaton, pi, mode, procedure="fixpoint")))
+    setting = {"rows": ("SLOTS", 0), "slices": ("CHUNK_LABELS", 1), "costs": ("CLASS_MASKS", 0),
+               "int64": ("NARROW_COSTS", False)}[variant]
+    monkeypatch.setattr(dial, *setting)
+    planned = 0
+    for seed, mode, system, automaton, pi, ref in cases:
+        got = _solve(system, automaton, pi, mode, procedure="fixpoint")
+        assert (ref is None) == (got is None), f"seed {seed} {mode}"
+        if got is None:
+            continue
+        assert (got.cost, got.cost_run) == (ref.cost, ref.cost_run), f"seed {seed} {mode}"
+        assert (got.prefix, got.suffix) == (ref.prefix, ref.suffix), f"seed {seed} {mode}"
+        planned += 1
+    assert planned >= 20
