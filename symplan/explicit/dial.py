@@ -184,27 +184,36 @@ class Dial:
             costs = None if width == 1 else np.concatenate([c[1] for c in chunks if c[1] is not None])
             parents = np.concatenate([c[2] for c in chunks if c[2] is not None]) if self.keep_pred else None
             del chunks
-            keep = best[labels] > key if costs is None else costs < best[labels]
-            labels = labels[keep]
-            costs = costs[keep] if costs is not None else None
-            parents = parents[keep] if parents is not None else None
-            if self._track:
-                self.written.append(labels)
-            if costs is not None and len(labels):  # the cheapest entry of each label
-                np.minimum.at(best, labels, costs)
-                keep = costs == best[labels]
-                labels, costs = labels[keep], costs[keep]
+            if costs is None and not self.keep_pred:
+                # width 1, order free: sorted, the gathers below walk the arrays in order and
+                # the duplicates are neighbours
+                labels = np.sort(labels)
+                keep = best[labels] > key
+                keep[1:] &= labels[1:] != labels[:-1]
+                labels = labels[keep]
+                best[labels] = key
+            else:
+                keep = best[labels] > key if costs is None else costs < best[labels]
+                labels = labels[keep]
+                costs = costs[keep] if costs is not None else None
                 parents = parents[keep] if parents is not None else None
-            # one entry per label: each entry writes its position (negative) into best, the
-            # position written last wins, the others drop (no sort); then best gets the cost
-            position = -1 - np.arange(len(labels), dtype=best.dtype)
-            best[labels] = position
-            keep = best[labels] == position
-            del position
-            labels = labels[keep]
-            costs = costs[keep] if costs is not None else None
-            parents = parents[keep] if parents is not None else None
-            best[labels] = key if costs is None else costs
+                if self._track:
+                    self.written.append(labels)
+                if costs is not None and len(labels):  # the cheapest entry of each label
+                    np.minimum.at(best, labels, costs)
+                    keep = costs == best[labels]
+                    labels, costs = labels[keep], costs[keep]
+                    parents = parents[keep] if parents is not None else None
+                # one entry per label: each entry writes its position (negative) into best, the
+                # position written last wins, the others drop (no sort); then best gets the cost
+                position = -1 - np.arange(len(labels), dtype=best.dtype)
+                best[labels] = position
+                keep = best[labels] == position
+                del position
+                labels = labels[keep]
+                costs = costs[keep] if costs is not None else None
+                parents = parents[keep] if parents is not None else None
+                best[labels] = key if costs is None else costs
             if self.flagged and len(labels):
                 # a flag-1 label no more costly dominates its flag-0 twin (also one of this bucket)
                 cost_of = key if costs is None else costs
