@@ -201,6 +201,30 @@ def _automaton_table(automaton: Buchi, letters: list[frozenset[str]]) -> tuple[n
     return indptr, targets
 
 
+#: Successor lists are padded to their longest one (``_padded``) while that costs at most this
+#: many slots per list on average beyond the lists' own mean length.
+PAD_SLACK = 1.0
+
+
+def _padded(indptr: np.ndarray, deg: np.ndarray, dst: np.ndarray,
+            weight: np.ndarray | None) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Return CSR lists as a (rows, longest) table padded with -1 (and their weight classes), or
+    ``(None, None)`` when the longest list exceeds the mean length by more than ``PAD_SLACK``."""
+    rows = len(deg)
+    most = int(deg.max()) if rows else 0
+    if not rows or most == 0 or most > len(dst) / rows + PAD_SLACK:
+        return None, None
+    dtype = np.int32 if int(dst.max(initial=0)) < 2**31 else np.int64
+    table = np.full((rows, most), -1, dtype=dtype)
+    w = np.zeros((rows, most), dtype=weight.dtype) if weight is not None else None
+    for j in range(most):  # slot j of every list longer than j
+        r = np.flatnonzero(deg > j)
+        table[r, j] = dst[indptr[r] + j]
+        if w is not None and weight is not None:
+            w[r, j] = weight[indptr[r] + j]
+    return table, w
+
+
 class _Joins:
     """The product's edges out of given flat ids, from the system's CSR and the automaton table."""
 
@@ -217,6 +241,8 @@ class _Joins:
         self.w_table, self.w_index = weight_classes(w_q)
         # product out-degree of (q, s) = deg_T(q) · |δ(s, L(q))|, and per label class the sum over s
         self.per_class = self.t_deg.reshape(len(self.letters), k).sum(axis=1) if k else np.zeros(0, dtype=np.int64)
+        self.q_pad, self.w_pad = _padded(self.q_indptr, self.q_deg, self.dst_q, self.w_index)
+        self.t_pad, _ = _padded(self.t_indptr, self.t_deg, self.t_dst, None)
 
     def degrees(self, q: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Return the product out-degree of each pair ``(q[i], b[i])``."""
@@ -235,6 +261,28 @@ class _Joins:
         edge = edge[row2]
         return row[row2], self.dst_q[edge] * self.k + self.t_dst[succ], edge
 
+    def targets(self, flat: np.ndarray, weights: bool = False) -> tuple[np.ndarray, np.ndarray | None]:
+        """Return the target flat ids of the edges out of ``flat`` in CSR order (rows in order, targets
+        increasing within a row), and with ``weights`` each edge's weight class (``w_index``).
+
+        Where the system's and the automaton's successor lists pad to a few slots each
+        (``_padded``), every pair's edges are one (system slot × automaton slot) block of a
+        broadcast, a dozen numpy calls however many rows; else ``edges``.
+        """
+        if self.q_pad is None or self.t_pad is None:
+            _, dst, edge = self.edges(flat)
+            return dst, self.w_index[edge] if weights else None
+        q, b = np.divmod(flat, self.k)
+        qs = self.q_pad[q]  # (rows, system slots), -1 past the degree
+        bs = self.t_pad[self.cls[q].astype(np.int64) * self.k + b]  # (rows, automaton slots)
+        valid = (qs >= 0)[:, :, None] & (bs >= 0)[:, None, :]
+        dst = (qs.astype(np.int64) * self.k)[:, :, None] + bs[:, None, :]
+        if not weights:
+            return dst[valid], None
+        assert self.w_pad is not None
+        w = np.broadcast_to(self.w_pad[q][:, :, None], valid.shape)
+        return dst[valid], w[valid]
+
 
 def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.ndarray:
     """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product.
@@ -251,8 +299,7 @@ def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.nda
     indptr[-1] = indptr[-2] + len(initial_flat)
     indices = np.empty(int(indptr[-1]), dtype=np.int32 if root < 2**31 else np.int64)
     for lo, hi in _chunks(indptr[1:root + 1]):
-        _, dst, _ = joins.edges(everything[lo:hi])
-        indices[indptr[lo]:indptr[hi]] = dst
+        indices[indptr[lo]:indptr[hi]] = joins.targets(everything[lo:hi])[0]
     indices[indptr[root]:] = initial_flat
     g = sp.csr_matrix((np.ones(len(indices), dtype=np.int8), indices, indptr), shape=(root + 1, root + 1))
     order = breadth_first_order(g, root, directed=True, return_predecessors=False)
@@ -274,7 +321,7 @@ def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_sl
         q, b = np.divmod(frontier, k)
         parts = []
         for lo, hi in _chunks(np.cumsum(joins.degrees(q, b))):
-            _, dst, _ = joins.edges(frontier[lo:hi])
+            dst = joins.targets(frontier[lo:hi])[0]
             parts.append(unique_sorted(dst[~visited[dst]]) if dense else unique_sorted(dst))
         level = unique_sorted(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
         if dense:
@@ -336,11 +383,11 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
     indices = np.empty(m, dtype=index_dtype)
     weight_index = np.empty(m, dtype=joins.w_index.dtype)
     for lo, hi in _chunks(indptr[1:]):
-        _, dst, edge = joins.edges(flat[lo:hi].astype(np.int64))
+        dst, w = joins.targets(flat[lo:hi].astype(np.int64), weights=True)
         at = slice(int(indptr[lo]), int(indptr[hi]))
         # (dst in flat's dtype: searchsorted would otherwise copy all of flat to a common one)
         indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst.astype(flat.dtype))
-        weight_index[at] = joins.w_index[edge]
+        weight_index[at] = w
     del number
     acc = np.zeros(k, dtype=bool)
     acc[list(automaton.accepting)] = True

@@ -67,16 +67,20 @@ def test_product_matches_a_direct_search_every_way():
 
 
 def test_the_ways_agree_array_for_array_across_chunk_boundaries(monkeypatch):
-    """Chunks of a few edges split frontiers and rows between chunks; nothing may depend on where."""
+    """Chunks of a few edges split frontiers and rows between chunks, successor lists are padded or
+    not; nothing may depend on where or how."""
     for seed in range(40):
         rng = random.Random(1000 + seed)
         ts, aut = random_system(rng, 8, 30, 4), random_buchi(rng, 4)
         pi = Prop("q")
         built = []
-        for chunk in (1, 3, 7, 1 << 18):
-            monkeypatch.setattr(product_module, "CHUNK_EDGES", chunk)
-            for full_max, dense_slots in WAYS:
-                built.append(build_product(ts, aut, pi, full_edges_max=full_max, dense_slots=dense_slots))
+        # successor lists padded to their longest (a broadcast per chunk) or never (np.repeat joins)
+        for pad in (-1.0, float("inf")):
+            monkeypatch.setattr(product_module, "PAD_SLACK", pad)
+            for chunk in (1, 3, 7, 1 << 18):
+                monkeypatch.setattr(product_module, "CHUNK_EDGES", chunk)
+                for full_max, dense_slots in WAYS:
+                    built.append(build_product(ts, aut, pi, full_edges_max=full_max, dense_slots=dense_slots))
         check_against_reference(ts, aut, pi, built[-1], seed)
         for other in built[:-1]:
             for name in Product.__slots__:
