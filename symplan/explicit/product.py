@@ -112,31 +112,18 @@ class Product:
     def reverse(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the edges into each vertex as CSR: ``(indptr, sources, weight_index)``, sources increasing.
 
-        ``indptr`` is int64 [n + 1]; ``sources`` has ``indices``' dtype and ``weight_index`` the
-        product's, so the reverse graph costs what the forward one does. Built by a counting
-        pass a chunk of source vertices at a time (no argsort of all m edges, whose int64
-        permutation alone would be 8 bytes per edge).
+        ``indptr`` is int32 while the edges number fewer than 2**31 (int64 beyond); ``sources``
+        has ``indices``' width and ``weight_index`` the product's dtype, so the reverse graph
+        costs what the forward one does. Built by scipy's CSR → CSC conversion, one counting pass
+        in compiled code with no per-edge temporary (the data carried are the one-byte weight
+        classes; an argsort of all m edges would need an 8-byte permutation per edge).
         """
-        n, m = self.num_vertices, self.num_edges
-        indptr = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(self.indices, minlength=n), out=indptr[1:])
-        sources = np.empty(m, dtype=self.indices.dtype)
-        weight_index = np.empty(m, dtype=self.weight_index.dtype)
-        fill = indptr[:-1].copy()  # the next free slot of each target's row
-        for lo, hi in _chunks(self.indptr[1:]):
-            e0, e1 = int(self.indptr[lo]), int(self.indptr[hi])
-            order = np.argsort(self.indices[e0:e1], kind="stable")  # by target, sources kept in order
-            target = self.indices[e0:e1][order]
-            first = np.ones(len(target), dtype=bool)
-            np.not_equal(target[1:], target[:-1], out=first[1:])
-            runs = np.flatnonzero(first)
-            counts = np.diff(np.append(runs, len(target)))
-            at = fill[target] + (np.arange(len(target)) - np.repeat(runs, counts))
-            src = np.repeat(np.arange(lo, hi, dtype=sources.dtype), np.diff(self.indptr[lo:hi + 1]))
-            sources[at] = src[order]
-            weight_index[at] = self.weight_index[e0:e1][order]
-            fill[target[runs]] += counts
-        return indptr, sources, weight_index
+        n = self.num_vertices
+        g = sp.csr_matrix((self.weight_index, self.indices, self.indptr), shape=(n, n))
+        c = g.tocsc()
+        del g
+        sources = c.indices if c.indices.dtype == self.indices.dtype else c.indices.astype(self.indices.dtype)
+        return c.indptr, sources, np.asarray(c.data, dtype=self.weight_index.dtype)
 
     def strong_components(self) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(component, cyclic)``: each vertex's strongly connected component, and per component
