@@ -45,6 +45,11 @@ from .product import Product
 
 __all__ = ["FixpointSearch", "Fair", "Walk"]
 
+#: Failed probes after which ``least`` asks ``feasible`` (whether any fair cycle exists) before
+#: doubling further: an instance without one would otherwise double up to ``upper``, and one
+#: whose probes hold early never pays for the check.
+FEASIBLE_AFTER = 3
+
 
 @dataclass
 class Fair:
@@ -71,7 +76,8 @@ class Walk:
 class FixpointSearch:
     """The product's forward and backward adjacency, the S-states, and the searches over them."""
 
-    def __init__(self, prod: Product, max_steps: int = 10_000_000) -> None:
+    def __init__(self, prod: Product, max_steps: int = 10_000_000,
+                 feasible: Callable[[], bool] | None = None) -> None:
         n = prod.num_vertices
         self.n = n
         self.s_vertices = np.flatnonzero(prod.pi).astype(np.int64)
@@ -97,8 +103,10 @@ class FixpointSearch:
         self._cache: dict[tuple[bool, bytes], tuple[int, np.ndarray]] = {}
         # one array of best costs for every backward search, one after the other (each clears it),
         # and one for the witness's forward searches (each resets what it wrote)
-        self._backward_labels = Labels(n, self.upper, most)
+        self._backward_labels: Labels | None = None
         self._forward_labels: Labels | None = None
+        # ``least`` asks it after a few failed probes: no fair cycle at all ends the doubling there
+        self.feasible = feasible
 
     def stop_of(self, vertices: np.ndarray | int) -> np.ndarray:
         """Return the S-index of each S-state among ``vertices``."""
@@ -106,7 +114,10 @@ class FixpointSearch:
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
-        self._backward_labels.clear()
+        if self._backward_labels is None:
+            self._backward_labels = Labels(self.n, self.upper, self.most)
+        else:
+            self._backward_labels.clear()
         return Dial(graph, self.code, self.ns, flagged, bound, keep_pred, labels=self._backward_labels)
 
     def _count(self, d: Dial, before: int) -> None:
@@ -214,6 +225,10 @@ class FixpointSearch:
             failed = tau
             if tau >= self.upper:
                 raise Infeasible()
+            if self.probes == FEASIBLE_AFTER and self.feasible is not None:
+                self._backward_labels = None  # the check's own arrays in its place (it is rarely asked)
+                if not self.feasible():
+                    raise Infeasible()
             tau = min(2 * tau, self.upper)
         hi, data_hi = tau, data
         if bound_of is not None:

@@ -61,13 +61,15 @@ def _vertices(segments: list[list[int]]) -> list[int]:
     return out
 
 
-def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str, Any]]:
+def plan(prod: Product, cost: str,
+         feasible: Callable[[], bool] | None = None) -> tuple[list[int], list[int], int, dict[str, Any]]:
     """Return (prefix, cycle, optimum, statistics): the lasso as product vertices, optimum in weight units.
 
-    Raises ``Infeasible`` when no accepting run passes π infinitely often.
+    Raises ``Infeasible`` when no accepting run passes π infinitely often. ``feasible``: a check
+    that some fair cycle exists, asked only after a few failed probes (``FixpointSearch.least``).
     """
     clock = time.perf_counter()
-    fs = FixpointSearch(prod)
+    fs = FixpointSearch(prod, feasible=feasible)
     seconds: dict[str, float] = {}
 
     def lap(phase: str) -> None:

@@ -285,16 +285,18 @@ def solve(system: WeightedTS, automaton: Buchi, pi: Formula, cost: str = "suffix
     t = time.perf_counter()
     prod = build_product(system, automaton, pi)
     seconds["product"] = time.perf_counter() - t
-    if not _has_fair_cycle(prod):
-        raise Infeasible()
 
     if procedure == "auto":
         procedure = "fixpoint" if prefer_fixpoint(prod) else "pairs"
     if procedure == "fixpoint" and not fixpoint_run.applies(prod):
         procedure = "pairs"  # weights beyond int64: the pair table's exact searches
+    if procedure != "fixpoint" and not _has_fair_cycle(prod):
+        raise Infeasible()
     if procedure == "fixpoint":
+        # the fixpoint procedure is exact without the check (it fails past its upper bound) and
+        # asks for it only once its first probes fail: a product whose probes hold never pays for it
         t = time.perf_counter()
-        prefix_v, cycle_v, value, stats = fixpoint_run.plan(prod, cost)
+        prefix_v, cycle_v, value, stats = fixpoint_run.plan(prod, cost, feasible=lambda: _has_fair_cycle(prod))
         seconds.update(stats.pop("seconds"))
         stats.update(backend="numpy", procedure="fixpoint")
         run = (prefix_v, cycle_v)

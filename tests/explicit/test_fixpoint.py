@@ -142,12 +142,14 @@ def test_a_layer_of_dead_ends_with_many_distinct_weights():
             assert KEY[mode](table) == KEY[mode](fix)
 
 
-@pytest.mark.parametrize("variant", ["rows", "slices", "costs", "int64"])
+@pytest.mark.parametrize("variant", ["rows", "slices", "costs", "int64", "check first", "check never"])
 def test_the_search_variants_give_the_same_plans(monkeypatch, variant):
     """The backward searches list edges slot by slot, expand large buckets a slice at a time, split
     width-1 buckets by weight class and keep int32 costs; each alternative (row by row, no
-    slices, a cost per edge, int64 costs) must give the same optimum and the very same lasso."""
-    from symplan.explicit import dial
+    slices, a cost per edge, int64 costs) must give the same optimum and the very same lasso.
+    The fair-cycle check, asked after a few failed probes, may be asked at once or never: the
+    same plans, the same infeasible instances."""
+    from symplan.explicit import dial, fixpoint
 
     cases = []
     for seed in range(24):
@@ -155,16 +157,18 @@ def test_the_search_variants_give_the_same_plans(monkeypatch, variant):
         system, automaton, pi = random_system(rng, 10, 80, 3), random_buchi(rng, 4), rng.choice(PIS)
         for mode in ("suffix", "run", "lex"):
             cases.append((seed, mode, system, automaton, pi, _solve(system, automaton, pi, mode, procedure="fixpoint")))
-    setting = {"rows": ("SLOTS", 0), "slices": ("CHUNK_LABELS", 1), "costs": ("CLASS_MASKS", 0),
-               "int64": ("NARROW_COSTS", False)}[variant]
-    monkeypatch.setattr(dial, *setting)
-    planned = 0
+    setting = {"rows": (dial, "SLOTS", 0), "slices": (dial, "CHUNK_LABELS", 1), "costs": (dial, "CLASS_MASKS", 0),
+               "int64": (dial, "NARROW_COSTS", False), "check first": (fixpoint, "FEASIBLE_AFTER", 1),
+               "check never": (fixpoint, "FEASIBLE_AFTER", 10**9)}[variant]
+    monkeypatch.setattr(*setting)
+    planned = infeasible = 0
     for seed, mode, system, automaton, pi, ref in cases:
         got = _solve(system, automaton, pi, mode, procedure="fixpoint")
         assert (ref is None) == (got is None), f"seed {seed} {mode}"
         if got is None:
+            infeasible += 1
             continue
         assert (got.cost, got.cost_run) == (ref.cost, ref.cost_run), f"seed {seed} {mode}"
         assert (got.prefix, got.suffix) == (ref.prefix, ref.suffix), f"seed {seed} {mode}"
         planned += 1
-    assert planned >= 20
+    assert planned >= 20 and infeasible >= 3
