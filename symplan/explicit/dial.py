@@ -44,8 +44,8 @@ __all__ = ["Csr", "Dial", "Labels", "INF", "stop_codes"]
 #: "not reached" for a hit cost; every cost this search meets is below it (``fixpoint`` checks the bound)
 INF = 2**62
 #: Labels expanded at once: a bigger bucket is expanded a slice at a time, so its per-edge
-#: temporaries (~30 bytes per edge) stay near 10 MB however large the bucket.
-CHUNK_LABELS = 1 << 17
+#: temporaries (~30 bytes per edge) stay near 6 MB however large the bucket.
+CHUNK_LABELS = 1 << 16
 #: Out-degree up to which edges are listed slot by slot (one pass per slot) instead of by ``np.repeat``.
 SLOTS = 8
 #: Weight classes up to which a width-1 bucket's edges are split by one mask per class.
@@ -162,7 +162,7 @@ class Dial:
             if self._track:
                 self.written.append(free)
             if self.keep_pred:
-                self.settled.append((free.astype(np.int64), np.full(len(free), -1, dtype=np.int64)))
+                self.settled.append((free, np.full(len(free), -1, dtype=self.ldtype)))
         self._expand(labels, None if self.g.least == 1 else np.zeros(len(v), dtype=self.best.dtype), 0)
 
     def run(self, nearest: bool = False) -> None:
@@ -226,7 +226,7 @@ class Dial:
                 continue
             self.steps += 1
             if parents is not None:
-                self.settled.append((labels.astype(np.int64), parents))
+                self.settled.append((labels, parents))
             self._expand(labels, costs, key)
 
     def _expand(self, labels: np.ndarray, costs: np.ndarray | None, key: int) -> None:
@@ -264,13 +264,13 @@ class Dial:
             np.minimum.at(self.hits, keys, hc)
             if self.keep_pred:
                 assert from_label is not None
-                self.hit_log.append((keys, from_label[hit][ok].astype(np.int64), hc))
+                self.hit_log.append((keys, from_label[hit][ok], hc))
             free = ~hit
             new, e, rows = new[free], e[free], rows[free]
             from_label = from_label[free] if from_label is not None else None
             if not len(e):
                 return
-        par = from_label.astype(np.int64) if self.keep_pred and from_label is not None else None
+        par = from_label if self.keep_pred else None  # parents in the labels' own width
         cls = g.index[e]
         del e
         least = g.least

@@ -73,6 +73,23 @@ class Walk:
     cycle_cost: int
 
 
+_NARROW_INF = np.iinfo(np.int32).max
+
+
+def _narrow(hits: np.ndarray, bound: int) -> np.ndarray:
+    """Hit costs ≤ ``bound`` (else ``INF``) as int32 when ``bound`` fits (sentinel 2**31 - 1): half the cache."""
+    if bound >= _NARROW_INF:
+        return hits
+    return np.where(hits > bound, _NARROW_INF, hits).astype(np.int32)
+
+
+def _widen(hits: np.ndarray) -> np.ndarray:
+    """Undo ``_narrow``: int64 hit costs, ``INF`` where none."""
+    if hits.dtype == np.int64:
+        return hits
+    return np.where(hits == _NARROW_INF, INF, hits.astype(np.int64))
+
+
 class FixpointSearch:
     """The product's forward and backward adjacency, the S-states, and the searches over them."""
 
@@ -138,16 +155,29 @@ class FixpointSearch:
         key = (flagged, targets.tobytes())
         known = self._cache.get(key)
         if known is not None and known[0] >= tau:
-            return known[1]
+            return _widen(known[1])
         bound = max(tau, self.horizon)
         d = self._dial(self.backward, flagged, bound)
         d.seed(self.s_vertices[targets])
         d.run()
         self._count(d, 0)
-        self._cache[key] = (bound, d.hits)
-        while len(self._cache) > 8:
+        self._cache[key] = (bound, _narrow(d.hits, bound))
+        # the oldest go first: at most 8, and beyond two at most 4 bytes per product state in all
+        while len(self._cache) > 8 or (len(self._cache) > 2 and sum(h.nbytes for _, h in self._cache.values())
+                                       > 4 * self.n):
             del self._cache[next(iter(self._cache))]
         return d.hits
+
+    def end_search(self) -> None:
+        """Drop what only the decision procedure uses (the backward graph, its label array, the cache):
+        the witness's forward searches then run beside the product alone."""
+        self.backward = None  # type: ignore[assignment]
+        self._backward_labels = None
+        self._cache = {}
+
+    def release_forward(self) -> None:
+        """Drop the forward searches' label array until the next forward search (probes run between)."""
+        self._forward_labels = None
 
     def least_f_segment(self) -> int:
         """Return the least cost of a segment that meets F (every fair cycle has one): a lower bound."""

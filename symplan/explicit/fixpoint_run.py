@@ -83,11 +83,14 @@ def plan(prod: Product, cost: str,
         return w if w.w.any() else None
 
     def suffix_bound(fair: Fair) -> int:  # C of one fair cycle of W(τ)
-        return fs.walk(int(np.flatnonzero(fair.rank == 0)[0]), fair).cycle_cost
+        cost = fs.walk(int(np.flatnonzero(fair.rank == 0)[0]), fair).cycle_cost
+        fs.release_forward()  # the probes go on: their arrays, not the walk's
+        return cost
 
     floor = fs.least_f_segment()  # no C or C′ below it
     if cost == "suffix":
         tau, fair = fs.least(fair_cycle_exists, floor, suffix_bound)
+        fs.end_search()
         lap("search")
         a = int(np.flatnonzero(fair.rank == 0)[0])
         cycle = _vertices(fs.walk(a, fair).cycle)
@@ -106,9 +109,11 @@ def plan(prod: Product, cost: str,
 
         def run_bound(fair: Fair) -> int:  # C′ of one plan from a first π-visit in W(b)
             walk = fs.walk(int(np.argmin(np.where(start & fair.w, start_cost, np.inf))), fair)
+            fs.release_forward()
             return max(walk.lead_cost, walk.cycle_cost)
 
         b, fair = fs.least(first_visit_in_fair, floor, run_bound)
+        fs.end_search()
         lap("search")
         s0 = int(np.argmin(np.where(start & fair.w, start_cost, np.inf)))
         walk: Walk = fs.walk(s0, fair)
@@ -123,9 +128,11 @@ def plan(prod: Product, cost: str,
         def lex_bound(towards: Fair) -> int:  # C′ of one plan into W(τ*) from a first π-visit
             s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
             walk = fs.walk(s0, star, lead_in=towards, lead_tau=towards.tau)
+            fs.release_forward()
             return max(walk.lead_cost, walk.cycle_cost)
 
         b, towards = fs.least(first_visit_reaches, tau, lex_bound)
+        fs.end_search()
         lap("search")
         s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
         walk = fs.walk(s0, star, lead_in=towards, lead_tau=b)

@@ -324,7 +324,14 @@ def _narrow(flat: np.ndarray, slots: int) -> np.ndarray:
     return flat.astype(np.int32 if slots < 2**31 else np.int64)
 
 
-def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = 4_000_000,
+#: Whole products of at most this many edges are searched by one scipy BFS (``_reachable_small``):
+#: faster than the frontier search on small products (64²–256² road grids: 1.3–2× over 0.02–0.24
+#: s), but its float64 copy of every edge doubles the construction's peak, which matters from
+#: 256² on (170 against 108 bytes per state there).
+FULL_EDGES_MAX = 1 << 20
+
+
+def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = FULL_EDGES_MAX,
                   dense_slots: int = DENSE_SLOTS) -> Product:
     """Return the part of T × B reachable from ``{q0} × S0``.
 
