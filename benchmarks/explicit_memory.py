@@ -4,6 +4,7 @@
     .venv/bin/python benchmarks/explicit_memory.py --size 512 --mission A --density 0.015625   # sparse lots
     PYTHONPATH=OTHER_CHECKOUT .venv/bin/python benchmarks/explicit_memory.py ...   # the same on other code
     .venv/bin/python benchmarks/explicit_memory.py --size 1024 --product-only   # the product construction alone
+    .venv/bin/python benchmarks/explicit_memory.py --size 1024 --numpy-grid     # the grid built by numpy
 
 Builds the grid system and translates the mission first, then records the process's peak RSS
 before and after ``symplan.explicit.solve``. The engine's share is the growth of the peak
@@ -32,6 +33,12 @@ from symplan.systems.grid import explicit_system, grid_spec  # noqa: E402
 from symplan.workloads.grid_missions import mission  # noqa: E402
 
 
+def numpy_grid(spec: object) -> object:
+    from symplan.systems.grid_ts import grid_ts  # (not in every checkout this script may run on)
+
+    return grid_ts(spec)  # type: ignore[arg-type]
+
+
 def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kilobytes on Linux
 
@@ -46,14 +53,16 @@ def main() -> None:
     ap.add_argument("--max-pairs", type=int, default=None, help="the engine's max_pairs option (default: its own)")
     ap.add_argument("--procedure", default=None, help="the engine's procedure (pairs, fixpoint; default: its rule)")
     ap.add_argument("--product-only", action="store_true", help="build the product only, no search")
+    ap.add_argument("--numpy-grid", action="store_true", help="build the grid by numpy (grid_ts), not state by state")
     args = ap.parse_args()
     options: dict[str, object] = {} if args.max_pairs is None else {"max_pairs": args.max_pairs}
     if args.procedure is not None:
         options["procedure"] = args.procedure
     m = mission(args.mission)
     t = time.perf_counter()
-    system = explicit_system(grid_spec(args.size, seed=args.seed, density=args.density))
-    system.arrays  # the system's own cached views belong to the caller's share
+    spec = grid_spec(args.size, seed=args.seed, density=args.density)
+    system = numpy_grid(spec) if args.numpy_grid else explicit_system(spec)
+    system.arrays  # type: ignore[attr-defined]  # the system's own cached views belong to the caller's share
     automaton = translate(m.formula)
     build = time.perf_counter() - t
     before = peak_mb()
@@ -70,7 +79,8 @@ def main() -> None:
 
     print(f"code: {Path(symplan.__file__).parent}")
     print(f"machine: {platform.machine()} python {platform.python_version()}; grid {args.size}² mission {args.mission} "
-          f"density {args.density} cost {args.cost} options {options}; build+translate {build:.1f} s")
+          f"density {args.density} cost {args.cost} options {options}; "
+          f"{'numpy' if args.numpy_grid else 'state-by-state'} grid; build+translate {build:.1f} s")
     print("| N | reachable product states | cost | backend | product s | search s | witness s | solve s | solve CPU s "
           "| peak RSS before MB | peak RSS after MB | engine bytes / product state |")
     print("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
