@@ -108,6 +108,18 @@ class Labels:
         self.best = np.full(2 * n, self.inf, dtype=self.dtype)
         self.label_dtype: Any = np.int32 if 2 * n < 2**31 else np.int64
         self.owner = 0  # the number of the search writing into it now (``Dial.run`` checks)
+        self._parent: np.ndarray | None = None
+
+    @property
+    def parent(self) -> np.ndarray:
+        """The parent label of every label settled by a search that keeps predecessors (-1: a seed).
+
+        Entries are written as labels are settled or seeded, never reset: a path is read only
+        through labels its own search wrote (allocated on first use, as ``best``'s twin).
+        """
+        if self._parent is None:
+            self._parent = np.empty(len(self.best), dtype=self.label_dtype)
+        return self._parent
 
     def clear(self) -> None:
         self.best.fill(self.inf)
@@ -137,11 +149,14 @@ class Dial:
         self.ldtype = labels.label_dtype
         self.keep_pred = keep_pred
         self.written: list[np.ndarray] = []  # labels whose best cost this search wrote (``release``)
-        self.hits = np.full(2 * num_stops, INF, dtype=np.int64)
+        # per stop and flag the least hit cost; a search keeping predecessors logs its hits instead
+        # (the witness runs hundreds of small searches: nothing of the size of S per search)
+        self.hits = np.full(2 * num_stops, INF, dtype=np.int64) if not keep_pred else np.zeros(0, dtype=np.int64)
+        self.least_hit = INF
         self.pending: dict[int, list[tuple[np.ndarray, np.ndarray | None, np.ndarray | None]]] = {}
         self.heap: list[int] = []
-        # (labels, parent labels) settled, and (hit keys, parents, costs): only with keep_pred
-        self.settled: list[tuple[np.ndarray, np.ndarray]] = []
+        # (hit keys, parents, costs): only with keep_pred, whose parents go to ``labels.parent``
+        self.parent = labels.parent if keep_pred else None
         self.hit_log: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.steps = 0  # buckets settled, over every run (statistics)
         self._track = keep_pred  # only the small witness searches reset what they wrote
@@ -161,8 +176,8 @@ class Dial:
             self.best[free] = 0
             if self._track:
                 self.written.append(free)
-            if self.keep_pred:
-                self.settled.append((free, np.full(len(free), -1, dtype=self.ldtype)))
+        if self.parent is not None:
+            self.parent[labels] = -1  # every seed, a stop too: a path ends at it
         self._expand(labels, None if self.g.least == 1 else np.zeros(len(v), dtype=self.best.dtype), 0)
 
     def run(self, nearest: bool = False) -> None:
@@ -176,7 +191,7 @@ class Dial:
         width = self.g.least
         best = self.best
         while self.heap:
-            if nearest and int(self.hits.min()) <= self.heap[0] * width:
+            if nearest and self.least_hit <= self.heap[0] * width:
                 return
             key = heapq.heappop(self.heap)
             chunks = self.pending.pop(key)
@@ -225,8 +240,8 @@ class Dial:
             if not len(labels):
                 continue
             self.steps += 1
-            if parents is not None:
-                self.settled.append((labels, parents))
+            if self.parent is not None and parents is not None:
+                self.parent[labels] = parents
             self._expand(labels, costs, key)
 
     def _expand(self, labels: np.ndarray, costs: np.ndarray | None, key: int) -> None:
@@ -261,7 +276,10 @@ class Dial:
             keys = code[hit].astype(np.int64)
             keys = keys | (from_label[hit] & 1) if self.flagged else keys & ~1  # type: ignore[index]
             keys, hc = keys[ok], hc[ok].astype(np.int64)
-            np.minimum.at(self.hits, keys, hc)
+            if len(hc):
+                self.least_hit = min(self.least_hit, int(hc.min()))
+            if not self.keep_pred:
+                np.minimum.at(self.hits, keys, hc)
             if self.keep_pred:
                 assert from_label is not None
                 self.hit_log.append((keys, from_label[hit][ok], hc))
@@ -328,37 +346,44 @@ class Dial:
     # -- answers ------------------------------------------------------------------------------
     def hit_cost(self, through_f: bool) -> np.ndarray:
         """Per stop index, the least cost of a hit (through F only, or either flag); ``INF`` if none."""
+        if self.keep_pred:
+            raise RuntimeError("internal error: a search keeping predecessors logs its hits (cheapest_hit)")
         if through_f:
             return self.hits[1::2]
         return np.minimum(self.hits[0::2], self.hits[1::2])
 
+    def _log(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if not self.hit_log:
+            empty = np.zeros(0, dtype=np.int64)
+            return empty, empty, empty
+        return tuple(np.concatenate([h[i] for h in self.hit_log]) for i in range(3))  # type: ignore[return-value]
+
+    def cheapest_hit(self, allowed: np.ndarray | None, through_f: bool) -> tuple[int, int]:
+        """Return (stop, cost): the cheapest hit of a stop in the mask ``allowed`` (any stop when None),
+        through F if asked, the least stop index among equals; cost ``INF`` when none (``keep_pred``)."""
+        keys, _, costs = self._log()
+        stop = keys >> 1
+        ok = (keys & 1) == 1 if through_f else np.ones(len(keys), dtype=bool)
+        if allowed is not None:
+            ok &= allowed[stop]
+        if not ok.any():
+            return 0, INF
+        stop, costs = stop[ok], costs[ok]
+        least = int(costs.min())
+        return int(stop[costs == least].min()), least
+
     def path_to_hit(self, stop: int, through_f: bool, stop_vertices: np.ndarray) -> list[int]:
         """Return the product vertices of a least-cost path from a seed to the hit ``stop`` (``keep_pred``)."""
+        assert self.parent is not None
+        k_all, p_all, c_all = self._log()
         keys = [2 * stop + 1] if through_f else [2 * stop, 2 * stop + 1]
-        k_all = np.concatenate([h[0] for h in self.hit_log])
-        p_all = np.concatenate([h[1] for h in self.hit_log])
-        c_all = np.concatenate([h[2] for h in self.hit_log])
         mine = np.flatnonzero(np.isin(k_all, keys))
         at = int(mine[np.lexsort((mine, c_all[mine]))[0]])  # cheapest, then first recorded
-        labels = np.concatenate([s[0] for s in self.settled]) if self.settled else np.zeros(0, dtype=np.int64)
-        parents = np.concatenate([s[1] for s in self.settled]) if self.settled else np.zeros(0, dtype=np.int64)
-        # the last settling of a label is its final one (costs only improve)
-        order = np.argsort(labels, kind="stable")
-        labels, parents = labels[order], parents[order]
-        last = np.ones(len(labels), dtype=bool)
-        np.not_equal(labels[1:], labels[:-1], out=last[:-1])
-        labels, parents = labels[last], parents[last]
         chain: list[int] = []
         node = int(p_all[at])
-        while True:
+        while node >= 0:  # the last settling of a label is its final one (costs only improve)
             chain.append(node)
-            i = int(np.searchsorted(labels, node))
-            if i >= len(labels) or labels[i] != node:  # a seed: expanded, never settled
-                break
-            parent = int(parents[i])
-            if parent < 0:
-                break
-            node = parent
+            node = int(self.parent[node])
         chain.reverse()
         out = [x >> 1 for x in chain]
         return out + [int(stop_vertices[stop])]

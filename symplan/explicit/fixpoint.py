@@ -297,11 +297,10 @@ class FixpointSearch:
             self._count(d, 0)
         finally:
             d.release()
-        cost = np.where(targets, d.hit_cost(through_f), INF)
-        b = int(np.argmin(cost))
-        if cost[b] > tau:
+        b, cost = d.cheapest_hit(targets, through_f)
+        if cost > tau:
             raise RuntimeError(f"internal error: no segment ≤ {tau} from S-state {a} into its target set")
-        return d.path_to_hit(b, through_f, self.s_vertices), int(cost[b])
+        return d.path_to_hit(b, through_f, self.s_vertices), cost
 
     def nearest(self, sources: np.ndarray, vertices: list[int]) -> tuple[list[int], int]:
         """Return a cheapest path from ``sources`` to one of ``vertices`` (no stop at S) and its position there.
@@ -325,9 +324,8 @@ class FixpointSearch:
             self._count(d, 0)
         finally:
             d.release()
-        cost = d.hit_cost(False)
-        j = int(np.argmin(cost))
-        if cost[j] >= INF:
+        j, cost = d.cheapest_hit(None, False)
+        if cost >= INF:
             raise RuntimeError("internal error: the cycle is not reachable from the initial states")
         return d.path_to_hit(j, False, at), j
 
