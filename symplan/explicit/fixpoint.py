@@ -261,7 +261,7 @@ class FixpointSearch:
                     raise Infeasible()
             tau = min(2 * tau, self.upper)
         hi, data_hi = tau, data
-        if bound_of is not None:
+        if bound_of is not None and tau - failed > 1:  # (nothing to bisect: the plan cannot lower τ)
             hi = max(failed + 1, min(hi, bound_of(data)))
         self.horizon = hi
         while hi - failed > 1:
