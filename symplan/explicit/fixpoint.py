@@ -107,8 +107,8 @@ class FixpointSearch:
         table = prod.weight_table
         self.most = most = int(table[-1]) if len(table) else 1
         self.forward = Csr(prod.indptr, prod.indices, prod.weight_index, table)
-        rev_indptr, sources, rev_index = prod.reverse()
-        self.backward = Csr(rev_indptr, sources, rev_index, table)
+        self._prod = prod
+        self._backward: Csr | None = None
         self.upper = max(1, n * most)  # no minimum segment is longer (a simple path)
         # the work limit: cost buckets settled over all searches (a bucket is a few numpy calls,
         # ~0.1 ms on small ones: 10⁷ is hours; grids and random graphs of 10⁵–10⁶ states settle 350–2,600)
@@ -128,6 +128,13 @@ class FixpointSearch:
     def stop_of(self, vertices: np.ndarray | int) -> np.ndarray:
         """Return the S-index of each S-state among ``vertices``."""
         return np.asarray(self.code[vertices] >> 1, dtype=np.int64)
+
+    @property
+    def backward(self) -> Csr:
+        """The edges into each vertex (``Product.reverse``), built when a backward search first needs them."""
+        if self._backward is None:
+            self._backward = Csr(*self._prod.reverse(), self._prod.weight_table)
+        return self._backward
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
@@ -171,7 +178,7 @@ class FixpointSearch:
     def end_search(self) -> None:
         """Drop what only the decision procedure uses (the backward graph, its label array, the cache):
         the witness's forward searches then run beside the product alone."""
-        self.backward = None  # type: ignore[assignment]
+        self._backward = None
         self._backward_labels = None
         self._cache = {}
 
@@ -256,7 +263,9 @@ class FixpointSearch:
             if tau >= self.upper:
                 raise Infeasible()
             if self.probes == FEASIBLE_AFTER and self.feasible is not None:
-                self._backward_labels = None  # the check's own arrays in its place (it is rarely asked)
+                # the check's own arrays in place of the backward graph and labels (rebuilt after;
+                # it is rarely asked): its peak stays that of the searches
+                self._backward_labels = self._backward = None
                 if not self.feasible():
                     raise Infeasible()
             tau = min(2 * tau, self.upper)
