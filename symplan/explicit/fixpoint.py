@@ -122,6 +122,7 @@ class FixpointSearch:
         # and one for the witness's forward searches (each resets what it wrote)
         self._backward_labels: Labels | None = None
         self._forward_labels: Labels | None = None
+        self._last_walk: tuple[tuple[Any, ...], Walk] | None = None
         # ``least`` asks it after a few failed probes: no fair cycle at all ends the doubling there
         self.feasible = feasible
 
@@ -342,8 +343,20 @@ class FixpointSearch:
         """Walk from S-index ``a`` as the module docstring says, into a cycle of ``fair``.
 
         With ``lead_in`` (ranks towards W(τ*) in H_b, ``lead_tau`` = b), first descend its ranks
-        to a state of ``fair.w``, by segments ≤ b.
+        to a state of ``fair.w``, by segments ≤ b. The last walk is remembered: the plan's walk is
+        often the one that bounded the bisection (the same start in the same W(τ)), hundreds of
+        segment searches on dense lots.
         """
+        key = (a, fair, lead_in, lead_tau)
+        if self._last_walk is not None:
+            a0, fair0, lead_in0, tau0 = self._last_walk[0]
+            if a0 == a and fair0 is fair and lead_in0 is lead_in and tau0 == lead_tau:
+                return self._last_walk[1]
+        walk = self._walk(a, fair, lead_in, lead_tau)
+        self._last_walk = (key, walk)
+        return walk
+
+    def _walk(self, a: int, fair: Fair, lead_in: Fair | None, lead_tau: int) -> Walk:
         lead: list[list[int]] = []
         costs: list[int] = []
         if lead_in is not None:
