@@ -10,7 +10,9 @@ Builds the grid system and translates the mission first, then records the proces
 before and after ``symplan.explicit.solve``. The engine's share is the growth of the peak
 during the solve (the system itself — Python tuples of states and edges — is the caller's);
 printed per reachable product state, with the phase times and the optimum. One run per process,
-so the peaks of earlier runs do not hide this one's. ``--product-only`` runs only
+so the peaks of earlier runs do not hide this one's; where the grid's build peaked higher than
+the solve (the numpy grid at 1024²), the last column measures from the resident memory at the
+solve's start instead. ``--product-only`` runs only
 ``build_product``: the peak growth of the construction and the bytes the finished product's
 arrays hold, per reachable state (what the engine keeps whatever search runs on it).
 """
@@ -43,6 +45,12 @@ def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kilobytes on Linux
 
 
+def rss_mb() -> float:
+    """The process's resident memory now (Linux), to measure from where a build's larger peak hides the solve's."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize() / 2**20
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=256)
@@ -65,7 +73,7 @@ def main() -> None:
     system.arrays  # type: ignore[attr-defined]  # the system's own cached views belong to the caller's share
     automaton = translate(m.formula)
     build = time.perf_counter() - t
-    before = peak_mb()
+    before, start = peak_mb(), rss_mb()
     if args.product_only:
         product_only(args, system, automaton, m.pi, before)
         return
@@ -82,11 +90,12 @@ def main() -> None:
           f"density {args.density} cost {args.cost} options {options}; "
           f"{'numpy' if args.numpy_grid else 'state-by-state'} grid; build+translate {build:.1f} s")
     print("| N | reachable product states | cost | backend | product s | search s | witness s | solve s | solve CPU s "
-          "| peak RSS before MB | peak RSS after MB | engine bytes / product state |")
-    print("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| peak RSS before MB | peak RSS after MB | engine bytes / product state | RSS at start MB "
+          "| peak above the start, bytes / state |")
+    print("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     print(f"| {args.size} | {n:,} | {lasso.cost} | {lasso.stats['backend']} | {seconds['product']:.2f} "
           f"| {seconds['search']:.2f} | {seconds['witness']:.2f} | {wall:.2f} | {cpu:.2f} | {before:.0f} | {after:.0f} "
-          f"| {(after - before) * 2**20 / max(n, 1):.0f} |")
+          f"| {(after - before) * 2**20 / max(n, 1):.0f} | {start:.0f} | {(after - start) * 2**20 / max(n, 1):.0f} |")
 
 
 def product_only(args: argparse.Namespace, system: object, automaton: object, pi: object, before: float) -> None:
