@@ -24,8 +24,8 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    ``EXPLICIT_PRODUCT_LIMIT``; then symbolic. On explicit systems the explicit engine was the
    faster one on every family measured — uniform random graphs (13–60×), geometric road maps
    (5–12×), road grids written as JSON (falling with size: 8.8× at 32², 5.9× at 64², 4.7× at
-   128², 2.6× at 256², mission D) — so the symbolic engine is chosen only where the explicit
-   product would not fit in memory;
+   128², 2.6× at 256², mission D; 7.9× at 512², mission A) — so the symbolic engine is chosen
+   only where the explicit product would not fit in memory;
 5. except that a small system (explicit, or a grid of rule 2; product ≤ ``STARTUP_PRODUCT``)
    goes to the symbolic engine while the explicit one is not yet imported: importing it costs ~0.4 s CPU more
    (scipy.sparse; 0.52 s against 0.13 s for the symbolic engine, whole ``python -c "import …"``),
@@ -60,11 +60,14 @@ AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.
 ENGINE_CHOICES = (AUTO, "symbolic", "explicit")
 #: Product states (system states × Büchi states) beyond which ``auto`` leaves the explicit engine.
-#: Its peak memory was measured at 460–850 bytes per product state (road grid 256² as an
-#: explicit system: mission D, 1.8 M product states, +835 MB; mission A, 0.79 M, +666 MB), so at
-#: most ~1.7 GB at this size — the most a plan should take on a shared machine. There the
-#: explicit engine was still 2.6× faster than the symbolic one on that grid (mission D).
-EXPLICIT_PRODUCT_LIMIT = 2_000_000
+#: Its peak memory on system files, re-measured (``benchmarks/explicit_product_bytes.py``), is
+#: 20–85 bytes per product state: uniform random graphs of 10⁵ states 20–50, the road grid 256²
+#: as an explicit system 62–67 (missions A, D), 512² 82 (mission A) — 460–850 before the int32
+#: product and the lean fixpoint searches — so at most ~1.4 GB at this size, the most a plan
+#: should take on a shared machine. Past the old limit (2 M) it was still the faster engine: the
+#: 512² grid as an explicit system, mission A (3.1 M product states), 4.3 s CPU and 257 MB
+#: against 33.8 s and 380 MB symbolic.
+EXPLICIT_PRODUCT_LIMIT = 16_000_000
 #: Product states up to which the explicit engine's import (~0.4 s CPU more than the symbolic
 #: engine's) outweighs its faster solve (rule 5).
 STARTUP_PRODUCT = 10_000
