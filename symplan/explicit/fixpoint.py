@@ -312,6 +312,35 @@ class FixpointSearch:
             raise RuntimeError(f"internal error: no segment ≤ {tau} from S-state {a} into its target set")
         return d.path_to_hit(b, through_f, self.s_vertices), cost
 
+    def first_visits(self, sources: np.ndarray) -> np.ndarray:
+        """Return per S-index the least cost of a path from ``sources`` whose interior avoids S (``INF``: none).
+
+        One forward search with S as its stops (a stop ends a path); no predecessors kept.
+        """
+        self.searches += 1
+        labels = self._scratch()
+        d = Dial(self.forward, self.code, self.ns, False, self.upper, labels=labels)
+        d.seed(np.asarray(sources, dtype=np.int64))
+        d.run()
+        self._count(d, 0)
+        labels.clear()  # (a search without predecessors does not log what it wrote)
+        return d.hit_cost(False)
+
+    def lead_path(self, sources: np.ndarray, s: int, cost: int) -> list[int]:
+        """Return a least-cost path from ``sources`` to S-index ``s`` whose interior avoids S, of cost
+        ``cost`` (``first_visits``'): the same search bounded by it, keeping predecessors."""
+        self.searches += 1
+        d = Dial(self.forward, self.code, self.ns, False, cost, keep_pred=True, labels=self._scratch())
+        try:
+            d.seed(np.asarray(sources, dtype=np.int64))
+            d.run()
+            self._count(d, 0)
+        finally:
+            d.release()
+        if d.cheapest_hit(np.arange(self.ns) == s, False)[1] != cost:
+            raise RuntimeError(f"internal error: no lead of cost {cost} to S-state {s}")
+        return d.path_to_hit(s, False, self.s_vertices)
+
     def nearest(self, sources: np.ndarray, vertices: list[int]) -> tuple[list[int], int]:
         """Return a cheapest path from ``sources`` to one of ``vertices`` (no stop at S) and its position there.
 

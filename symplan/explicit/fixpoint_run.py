@@ -13,13 +13,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..errors import Infeasible
-from .exact import preference_floats
+from .dial import INF
 from .fixpoint import Fair, FixpointSearch, Walk
 from .product import Product
-from .shortest_paths import path_to, shortest_path_tree
 
 __all__ = ["plan", "applies"]
 
@@ -41,17 +39,11 @@ def _first_visits(prod: Product, fs: FixpointSearch) -> tuple[np.ndarray, np.nda
         start[fs.stop_of(init)] = True
         cost[fs.stop_of(init)] = 0
         return start, cost, lambda s: [int(fs.s_vertices[s])]
-    n = prod.num_vertices
-    # the product with the edges out of S removed: a path to an S-state then avoids S inside
-    deg = np.where(prod.pi, 0, np.diff(prod.indptr))
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(deg, out=indptr[1:])
-    keep = np.repeat(~prod.pi, np.diff(prod.indptr))
-    g = sp.csr_matrix((preference_floats(prod.weights[keep]), prod.indices[keep], indptr), shape=(n, n))
-    dist, pred = shortest_path_tree(g, init)
-    d = dist[fs.s_vertices]
-    start = np.isfinite(d)
-    return start, np.where(start, d, np.inf), lambda s: path_to(pred, int(fs.s_vertices[s]))
+    # one forward search from the initial states with S as its stops: a path to an S-state then
+    # avoids S inside (no copy of the product without S's out-edges, no float weights)
+    hits = fs.first_visits(init)
+    start = hits < INF
+    return start, np.where(start, hits, np.inf), lambda s: fs.lead_path(init, s, int(hits[s]))
 
 
 def _vertices(segments: list[list[int]]) -> list[int]:
