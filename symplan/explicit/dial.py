@@ -278,14 +278,15 @@ class Dial:
             keys, hc = keys[ok], hc[ok].astype(np.int64)
             if len(hc):
                 self.least_hit = min(self.least_hit, int(hc.min()))
-            if not self.keep_pred:
-                np.minimum.at(self.hits, keys, hc)
             if self.keep_pred:
                 assert from_label is not None
                 self.hit_log.append((keys, from_label[hit][ok], hc))
+            else:
+                np.minimum.at(self.hits, keys, hc)
             free = ~hit
-            new, e, rows = new[free], e[free], rows[free]
-            from_label = from_label[free] if from_label is not None else None
+            new, e = new[free], e[free]
+            rows = rows[free] if costs is not None else rows  # (rows only serve the costs below)
+            from_label = from_label[free] if self.keep_pred and from_label is not None else None
             if not len(e):
                 return
         par = from_label if self.keep_pred else None  # parents in the labels' own width

@@ -13,8 +13,9 @@ numpy per frontier or per chunk of vertices, with no Python object per state or 
    joined with its system edges and then with the automaton successors of its (label class,
    automaton state) key — one broadcast of (system slot × automaton slot) where both successor
    lists pad to a few slots (``_padded``: road grids, most automata), ``np.repeat`` joins where
-   not; the targets are kept only long enough to find the new ones. The marks are a bool per flat id when ``|Q|·|S|`` is moderate, else a ``SortedSet``
-   of the flat ids met (memory per reachable pair, not per pair of the whole product). When the
+   not; the targets are kept only long enough to find the new ones. The marks are a bool per
+   flat id when ``|Q|·|S|`` is moderate, else a ``SortedSet`` of the flat ids met (memory per
+   reachable pair, not per pair of the whole product). When the
    whole product is small its edges are generated at once and one scipy BFS finds the reachable
    part (no per-level overhead on long, thin systems).
 2. **Numbering and edges.** Reachable flat ids are numbered in increasing order (deterministic);
