@@ -62,17 +62,18 @@ def child(row: str) -> dict[str, object]:
 
     family, size, mission = row.split(":")
     system, automaton, pi = instance(family, int(size), mission)
-    _ = system.arrays, system.integer_weights  # type: ignore[attr-defined]  # the system's views: the caller's share
+    _ = system.arrays, system.integer_weights  # type: ignore[attr-defined]  # the caller's share
     before = peak_mb()
     cpu = time.process_time()
     lasso = solve(system, automaton, pi, "suffix")  # type: ignore[arg-type]
     cpu = time.process_time() - cpu
     grown = (peak_mb() - before) * 2**20
     full = system.num_states * automaton.num_states  # type: ignore[attr-defined]
-    return {"row": row, "states": system.num_states,  # type: ignore[attr-defined]
-            "buchi": automaton.num_states, "product": full,  # type: ignore[attr-defined] "reachable": lasso.reachable_states, "cost": str(lasso.cost), "cpu_s": cpu,
+    states, reachable = system.num_states, lasso.reachable_states  # type: ignore[attr-defined]
+    return {"row": row, "states": states, "buchi": automaton.num_states,  # type: ignore[attr-defined]
+            "product": full, "reachable": reachable, "cost": str(lasso.cost), "cpu_s": cpu,
             "procedure": lasso.stats.get("procedure"), "grown_mb": grown / 2**20,
-            "bytes_per_product_state": grown / full, "bytes_per_reachable_state": grown / max(1, lasso.reachable_states)}
+            "bytes_per_product_state": grown / full, "bytes_per_reachable_state": grown / max(1, reachable)}
 
 
 def main() -> None:
@@ -98,8 +99,8 @@ def main() -> None:
             continue
         r = json.loads(out.stdout.strip().splitlines()[-1])
         print(f"| {r['row']} | {r['states']:,} | {r['buchi']} | {r['product']:,} | {r['reachable']:,} "
-              f"| {r['procedure']} | {r['cost']} | {r['cpu_s']:.2f} | {r['grown_mb']:.0f} | {r['bytes_per_product_state']:.0f} "
-              f"| {r['bytes_per_reachable_state']:.0f} |", flush=True)
+              f"| {r['procedure']} | {r['cost']} | {r['cpu_s']:.2f} | {r['grown_mb']:.0f} "
+              f"| {r['bytes_per_product_state']:.0f} | {r['bytes_per_reachable_state']:.0f} |", flush=True)
 
 
 if __name__ == "__main__":
