@@ -139,11 +139,14 @@ class FixpointSearch:
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
-        if self._backward_labels is None:
-            self._backward_labels = Labels(self.n, self.upper, self.most)
+        labels = self._backward_labels
+        if labels is None or (labels.inf < INF and bound + self.most >= labels.inf):
+            # int32 costs while the searches' bounds allow (``Labels``), int64 from the first that does not
+            labels = self._backward_labels = None
+            labels = self._backward_labels = Labels(self.n, bound, self.most)
         else:
-            self._backward_labels.clear()
-        return Dial(graph, self.code, self.ns, flagged, bound, keep_pred, labels=self._backward_labels)
+            labels.clear()
+        return Dial(graph, self.code, self.ns, flagged, bound, keep_pred, labels=labels)
 
     def _count(self, d: Dial, before: int) -> None:
         self.steps += d.steps - before
@@ -189,8 +192,17 @@ class FixpointSearch:
 
     def least_f_segment(self) -> int:
         """Return the least cost of a segment that meets F (every fair cycle has one): a lower bound."""
+        if not self.ns:
+            raise Infeasible()
         every = np.ones(self.ns, dtype=bool)
-        cost = int(self._search(every, self.upper, True)[1::2].min()) if self.ns else INF
+        # first within what int32 costs hold (every segment of road grids and most systems), then,
+        # only if none is found there, up to ``upper``
+        narrow = np.iinfo(np.int32).max - 1 - self.most
+        cost = INF
+        for bound in ([narrow] if 0 < narrow < self.upper else []) + [self.upper]:
+            cost = int(self._search(every, bound, True)[1::2].min())
+            if cost <= bound:
+                break
         if cost >= INF:
             raise Infeasible()
         return cost

@@ -172,3 +172,35 @@ def test_the_search_variants_give_the_same_plans(monkeypatch, variant):
         assert (got.prefix, got.suffix) == (ref.prefix, ref.suffix), f"seed {seed} {mode}"
         planned += 1
     assert planned >= 20 and infeasible >= 3
+
+
+def test_weights_past_int32_costs_plan_as_the_pair_table_does():
+    """Weights of 10⁹ beside small ones: the cheapest F-segment is searched within int32 costs first,
+    then (none there) up to the upper bound; probes past int32 costs switch the label array to int64."""
+    from fractions import Fraction
+
+    from symplan.systems.ts import WeightedTS
+
+    compared = wide = 0
+    for seed in range(40):
+        rng = random.Random(7000 + seed)
+        n = rng.randint(3, 12)
+        labels = tuple(frozenset(x for x in ("p", "q") if rng.random() < 0.4) for _ in range(n))
+        edges = []
+        for u in range(n):
+            for v in sorted(rng.sample(range(n), rng.randint(1, min(3, n)))):
+                edges.append((u, v, Fraction(rng.choice((1, 2, 10**9, 10**9)))))
+        ts = WeightedTS(tuple(f"q{i}" for i in range(n)), 0, labels, tuple(edges))
+        automaton, pi = random_buchi(rng, 3), rng.choice(PIS)
+        for mode in ("suffix", "run", "lex"):
+            table = _solve(ts, automaton, pi, mode, procedure="pairs")
+            fix = _solve(ts, automaton, pi, mode, procedure="fixpoint")
+            assert (table is None) == (fix is None), f"seed {seed} {mode}"
+            if fix is None:
+                continue
+            assert fix.stats["procedure"] == "fixpoint"
+            assert KEY[mode](fix) == KEY[mode](table), f"seed {seed} {mode}"
+            check_lasso(ts, automaton, pi, fix)
+            compared += 1
+            wide += fix.cost >= 2**31
+    assert compared >= 20 and wide >= 3
