@@ -40,10 +40,15 @@ from typing import Any
 import numpy as np
 
 from ..errors import Infeasible, ResourceLimit
-from .dial import INF, Csr, Dial
+from .dial import INF, Csr, Dial, Labels, stop_codes
 from .product import Product
 
 __all__ = ["FixpointSearch", "Fair", "Walk"]
+
+#: Failed probes after which ``least`` asks ``feasible`` (whether any fair cycle exists) before
+#: doubling further: an instance without one would otherwise double up to ``upper``, and one
+#: whose probes hold early never pays for the check.
+FEASIBLE_AFTER = 3
 
 
 @dataclass
@@ -68,22 +73,42 @@ class Walk:
     cycle_cost: int
 
 
+_NARROW_INF = np.iinfo(np.int32).max
+
+
+def _narrow(hits: np.ndarray, bound: int) -> np.ndarray:
+    """Hit costs ≤ ``bound`` (else ``INF``) as int32 when ``bound`` fits (sentinel 2**31 - 1): half the cache."""
+    if bound >= _NARROW_INF:
+        return hits
+    return np.where(hits > bound, _NARROW_INF, hits).astype(np.int32)
+
+
+def _widen(hits: np.ndarray) -> np.ndarray:
+    """Undo ``_narrow``: int64 hit costs, ``INF`` where none."""
+    if hits.dtype == np.int64:
+        return hits
+    return np.where(hits == _NARROW_INF, INF, hits.astype(np.int64))
+
+
 class FixpointSearch:
     """The product's forward and backward adjacency, the S-states, and the searches over them."""
 
-    def __init__(self, prod: Product, max_steps: int = 10_000_000) -> None:
+    def __init__(self, prod: Product, max_steps: int = 10_000_000,
+                 feasible: Callable[[], bool] | None = None) -> None:
         n = prod.num_vertices
         self.n = n
         self.s_vertices = np.flatnonzero(prod.pi).astype(np.int64)
         self.ns = ns = len(self.s_vertices)
-        self.stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**31 else np.int64)
-        self.stop_index[self.s_vertices] = np.arange(ns)
-        self.accepting = prod.accepting.astype(np.uint8)
+        stop_index = np.full(n, -1, dtype=np.int32 if ns < 2**30 else np.int64)
+        stop_index[self.s_vertices] = np.arange(ns)
+        # each vertex's S-index and acceptance in one int32 (``dial.stop_codes``): one gather per edge
+        self.code = stop_codes(stop_index, prod.accepting)
+        del stop_index
         table = prod.weight_table
-        most = int(table[-1]) if len(table) else 1
+        self.most = most = int(table[-1]) if len(table) else 1
         self.forward = Csr(prod.indptr, prod.indices, prod.weight_index, table)
-        rev_indptr, sources, rev_index = prod.reverse()
-        self.backward = Csr(rev_indptr, sources, rev_index, table)
+        self._prod = prod
+        self._backward: Csr | None = None
         self.upper = max(1, n * most)  # no minimum segment is longer (a simple path)
         # the work limit: cost buckets settled over all searches (a bucket is a few numpy calls,
         # ~0.1 ms on small ones: 10⁷ is hours; grids and random graphs of 10⁵–10⁶ states settle 350–2,600)
@@ -93,11 +118,35 @@ class FixpointSearch:
         self.probes = 0
         self.horizon = 0  # searches run at least this far (``_search``)
         self._cache: dict[tuple[bool, bytes], tuple[int, np.ndarray]] = {}
-        self._scratch: tuple[np.ndarray, np.ndarray] | None = None
+        # one array of best costs for every backward search, one after the other (each clears it),
+        # and one for the witness's forward searches (each resets what it wrote)
+        self._backward_labels: Labels | None = None
+        self._forward_labels: Labels | None = None
+        self._last_walk: tuple[tuple[Any, ...], Walk] | None = None
+        # ``least`` asks it after a few failed probes: no fair cycle at all ends the doubling there
+        self.feasible = feasible
+
+    def stop_of(self, vertices: np.ndarray | int) -> np.ndarray:
+        """Return the S-index of each S-state among ``vertices``."""
+        return np.asarray(self.code[vertices] >> 1, dtype=np.int64)
+
+    @property
+    def backward(self) -> Csr:
+        """The edges into each vertex (``Product.reverse``), built when a backward search first needs them."""
+        if self._backward is None:
+            self._backward = Csr(*self._prod.reverse(), self._prod.weight_table)
+        return self._backward
 
     def _dial(self, graph: Csr, flagged: bool, bound: int, keep_pred: bool = False) -> Dial:
         self.searches += 1
-        return Dial(graph, self.stop_index, self.ns, self.accepting if flagged else None, bound, keep_pred)
+        labels = self._backward_labels
+        if labels is None or (labels.inf < INF and bound + self.most >= labels.inf):
+            # int32 costs while the searches' bounds allow (``Labels``), int64 from the first that does not
+            labels = self._backward_labels = None
+            labels = self._backward_labels = Labels(self.n, bound, self.most)
+        else:
+            labels.clear()
+        return Dial(graph, self.code, self.ns, flagged, bound, keep_pred, labels=labels)
 
     def _count(self, d: Dial, before: int) -> None:
         self.steps += d.steps - before
@@ -117,21 +166,43 @@ class FixpointSearch:
         key = (flagged, targets.tobytes())
         known = self._cache.get(key)
         if known is not None and known[0] >= tau:
-            return known[1]
+            return _widen(known[1])
         bound = max(tau, self.horizon)
         d = self._dial(self.backward, flagged, bound)
         d.seed(self.s_vertices[targets])
         d.run()
         self._count(d, 0)
-        self._cache[key] = (bound, d.hits)
-        while len(self._cache) > 8:
+        self._cache[key] = (bound, _narrow(d.hits, bound))
+        # the oldest go first: at most 8, and beyond two at most 4 bytes per product state in all
+        while len(self._cache) > 8 or (len(self._cache) > 2 and sum(h.nbytes for _, h in self._cache.values())
+                                       > 4 * self.n):
             del self._cache[next(iter(self._cache))]
         return d.hits
 
+    def end_search(self) -> None:
+        """Drop what only the decision procedure uses (the backward graph, its label array, the cache):
+        the witness's forward searches then run beside the product alone."""
+        self._backward = None
+        self._backward_labels = None
+        self._cache = {}
+
+    def release_forward(self) -> None:
+        """Drop the forward searches' label array until the next forward search (probes run between)."""
+        self._forward_labels = None
+
     def least_f_segment(self) -> int:
         """Return the least cost of a segment that meets F (every fair cycle has one): a lower bound."""
+        if not self.ns:
+            raise Infeasible()
         every = np.ones(self.ns, dtype=bool)
-        cost = int(self._search(every, self.upper, True)[1::2].min()) if self.ns else INF
+        # first within what int32 costs hold (every segment of road grids and most systems), then,
+        # only if none is found there, up to ``upper``
+        narrow = np.iinfo(np.int32).max - 1 - self.most
+        cost = INF
+        for bound in ([narrow] if 0 < narrow < self.upper else []) + [self.upper]:
+            cost = int(self._search(every, bound, True)[1::2].min())
+            if cost <= bound:
+                break
         if cost >= INF:
             raise Infeasible()
         return cost
@@ -204,9 +275,15 @@ class FixpointSearch:
             failed = tau
             if tau >= self.upper:
                 raise Infeasible()
+            if self.probes == FEASIBLE_AFTER and self.feasible is not None:
+                # the check's own arrays in place of the backward graph and labels (rebuilt after;
+                # it is rarely asked): its peak stays that of the searches
+                self._backward_labels = self._backward = None
+                if not self.feasible():
+                    raise Infeasible()
             tau = min(2 * tau, self.upper)
         hi, data_hi = tau, data
-        if bound_of is not None:
+        if bound_of is not None and tau - failed > 1:  # (nothing to bisect: the plan cannot lower τ)
             hi = max(failed + 1, min(hi, bound_of(data)))
         self.horizon = hi
         while hi - failed > 1:
@@ -226,24 +303,55 @@ class FixpointSearch:
         return hi, data_hi
 
     # -- the witness ------------------------------------------------------------------------
+    def _scratch(self) -> Labels:
+        """The forward searches' shared best costs (a walk runs many small searches: one array for all)."""
+        if self._forward_labels is None:
+            self._forward_labels = Labels(self.n, self.upper, self.most)
+        return self._forward_labels
+
     def segment(self, a: int, tau: int, targets: np.ndarray, through_f: bool) -> tuple[list[int], int]:
         """Return a least-cost segment ≤ τ from S-index ``a`` into the mask ``targets`` (meeting F if asked)."""
-        if self._scratch is None:  # a walk runs many small searches: one array of costs for all
-            self._scratch = (np.full(2 * self.n, INF, dtype=np.int64), np.empty(2 * self.n, dtype=np.int32))
         self.searches += 1
-        d = Dial(self.forward, self.stop_index, self.ns, self.accepting if through_f else None, tau,
-                 keep_pred=True, best=self._scratch[0], stamp=self._scratch[1])
+        d = Dial(self.forward, self.code, self.ns, through_f, tau, keep_pred=True, labels=self._scratch())
         try:
             d.seed(self.s_vertices[a : a + 1])
             d.run()
             self._count(d, 0)
         finally:
             d.release()
-        cost = np.where(targets, d.hit_cost(through_f), INF)
-        b = int(np.argmin(cost))
-        if cost[b] > tau:
+        b, cost = d.cheapest_hit(targets, through_f)
+        if cost > tau:
             raise RuntimeError(f"internal error: no segment ≤ {tau} from S-state {a} into its target set")
-        return d.path_to_hit(b, through_f, self.s_vertices), int(cost[b])
+        return d.path_to_hit(b, through_f, self.s_vertices), cost
+
+    def first_visits(self, sources: np.ndarray) -> np.ndarray:
+        """Return per S-index the least cost of a path from ``sources`` whose interior avoids S (``INF``: none).
+
+        One forward search with S as its stops (a stop ends a path); no predecessors kept.
+        """
+        self.searches += 1
+        labels = self._scratch()
+        d = Dial(self.forward, self.code, self.ns, False, self.upper, labels=labels)
+        d.seed(np.asarray(sources, dtype=np.int64))
+        d.run()
+        self._count(d, 0)
+        labels.clear()  # (a search without predecessors does not log what it wrote)
+        return d.hit_cost(False)
+
+    def lead_path(self, sources: np.ndarray, s: int, cost: int) -> list[int]:
+        """Return a least-cost path from ``sources`` to S-index ``s`` whose interior avoids S, of cost
+        ``cost`` (``first_visits``'): the same search bounded by it, keeping predecessors."""
+        self.searches += 1
+        d = Dial(self.forward, self.code, self.ns, False, cost, keep_pred=True, labels=self._scratch())
+        try:
+            d.seed(np.asarray(sources, dtype=np.int64))
+            d.run()
+            self._count(d, 0)
+        finally:
+            d.release()
+        if d.cheapest_hit(np.arange(self.ns) == s, False)[1] != cost:
+            raise RuntimeError(f"internal error: no lead of cost {cost} to S-state {s}")
+        return d.path_to_hit(s, False, self.s_vertices)
 
     def nearest(self, sources: np.ndarray, vertices: list[int]) -> tuple[list[int], int]:
         """Return a cheapest path from ``sources`` to one of ``vertices`` (no stop at S) and its position there.
@@ -257,16 +365,18 @@ class FixpointSearch:
         own = np.flatnonzero(np.isin(at, np.asarray(sources)))
         if len(own):
             return [int(at[own[0]])], int(own[0])
-        stop = np.full(self.n, -1, dtype=np.int64)
-        stop[at[first]] = first
+        stop = np.full(self.n, -1, dtype=self.code.dtype)
+        stop[at[first]] = 2 * first
         self.searches += 1
-        d = Dial(self.forward, stop, k, None, self.upper, keep_pred=True)
-        d.seed(np.asarray(sources, dtype=np.int64))
-        d.run(nearest=True)
-        self._count(d, 0)
-        cost = d.hit_cost(False)
-        j = int(np.argmin(cost))
-        if cost[j] >= INF:
+        d = Dial(self.forward, stop, k, False, self.upper, keep_pred=True, labels=self._scratch())
+        try:
+            d.seed(np.asarray(sources, dtype=np.int64))
+            d.run(nearest=True)
+            self._count(d, 0)
+        finally:
+            d.release()
+        j, cost = d.cheapest_hit(None, False)
+        if cost >= INF:
             raise RuntimeError("internal error: the cycle is not reachable from the initial states")
         return d.path_to_hit(j, False, at), j
 
@@ -274,8 +384,20 @@ class FixpointSearch:
         """Walk from S-index ``a`` as the module docstring says, into a cycle of ``fair``.
 
         With ``lead_in`` (ranks towards W(τ*) in H_b, ``lead_tau`` = b), first descend its ranks
-        to a state of ``fair.w``, by segments ≤ b.
+        to a state of ``fair.w``, by segments ≤ b. The last walk is remembered: the plan's walk is
+        often the one that bounded the bisection (the same start in the same W(τ)), hundreds of
+        segment searches on dense lots.
         """
+        key = (a, fair, lead_in, lead_tau)
+        if self._last_walk is not None:
+            a0, fair0, lead_in0, tau0 = self._last_walk[0]
+            if a0 == a and fair0 is fair and lead_in0 is lead_in and tau0 == lead_tau:
+                return self._last_walk[1]
+        walk = self._walk(a, fair, lead_in, lead_tau)
+        self._last_walk = (key, walk)
+        return walk
+
+    def _walk(self, a: int, fair: Fair, lead_in: Fair | None, lead_tau: int) -> Walk:
         lead: list[list[int]] = []
         costs: list[int] = []
         if lead_in is not None:
@@ -283,7 +405,7 @@ class FixpointSearch:
                 seg, c = self.segment(a, lead_tau, (lead_in.rank >= 0) & (lead_in.rank < lead_in.rank[a]), False)
                 lead.append(seg)
                 costs.append(c)
-                a = int(self.stop_index[seg[-1]])
+                a = int(self.code[seg[-1]] >> 1)
         seen: dict[int, int] = {}
         segs: list[list[int]] = []
         while a not in seen:
@@ -295,7 +417,7 @@ class FixpointSearch:
                 seg, c = self.segment(a, fair.tau, (fair.rank >= 0) & (fair.rank < r), False)
             segs.append(seg)
             costs.append(c)
-            a = int(self.stop_index[seg[-1]])
+            a = int(self.code[seg[-1]] >> 1)
         k = seen[a]
         every = lead + segs
         return Walk(every[:k], every[k:], max(costs[:k], default=0), max(costs[k:]))

@@ -13,13 +13,11 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..errors import Infeasible
-from .exact import preference_floats
+from .dial import INF
 from .fixpoint import Fair, FixpointSearch, Walk
 from .product import Product
-from .shortest_paths import path_to, shortest_path_tree
 
 __all__ = ["plan", "applies"]
 
@@ -38,20 +36,14 @@ def _first_visits(prod: Product, fs: FixpointSearch) -> tuple[np.ndarray, np.nda
     start = np.zeros(fs.ns, dtype=bool)
     cost = np.full(fs.ns, np.inf)
     if prod.pi[init].all():  # the initial states share q0: all of them carry π or none does
-        start[fs.stop_index[init]] = True
-        cost[fs.stop_index[init]] = 0
+        start[fs.stop_of(init)] = True
+        cost[fs.stop_of(init)] = 0
         return start, cost, lambda s: [int(fs.s_vertices[s])]
-    n = prod.num_vertices
-    # the product with the edges out of S removed: a path to an S-state then avoids S inside
-    deg = np.where(prod.pi, 0, np.diff(prod.indptr))
-    indptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(deg, out=indptr[1:])
-    keep = np.repeat(~prod.pi, np.diff(prod.indptr))
-    g = sp.csr_matrix((preference_floats(prod.weights[keep]), prod.indices[keep], indptr), shape=(n, n))
-    dist, pred = shortest_path_tree(g, init)
-    d = dist[fs.s_vertices]
-    start = np.isfinite(d)
-    return start, np.where(start, d, np.inf), lambda s: path_to(pred, int(fs.s_vertices[s]))
+    # one forward search from the initial states with S as its stops: a path to an S-state then
+    # avoids S inside (no copy of the product without S's out-edges, no float weights)
+    hits = fs.first_visits(init)
+    start = hits < INF
+    return start, np.where(start, hits, np.inf), lambda s: fs.lead_path(init, s, int(hits[s]))
 
 
 def _vertices(segments: list[list[int]]) -> list[int]:
@@ -61,13 +53,15 @@ def _vertices(segments: list[list[int]]) -> list[int]:
     return out
 
 
-def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str, Any]]:
+def plan(prod: Product, cost: str,
+         feasible: Callable[[], bool] | None = None) -> tuple[list[int], list[int], int, dict[str, Any]]:
     """Return (prefix, cycle, optimum, statistics): the lasso as product vertices, optimum in weight units.
 
-    Raises ``Infeasible`` when no accepting run passes π infinitely often.
+    Raises ``Infeasible`` when no accepting run passes π infinitely often. ``feasible``: a check
+    that some fair cycle exists, asked only after a few failed probes (``FixpointSearch.least``).
     """
     clock = time.perf_counter()
-    fs = FixpointSearch(prod)
+    fs = FixpointSearch(prod, feasible=feasible)
     seconds: dict[str, float] = {}
 
     def lap(phase: str) -> None:
@@ -81,11 +75,14 @@ def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str,
         return w if w.w.any() else None
 
     def suffix_bound(fair: Fair) -> int:  # C of one fair cycle of W(τ)
-        return fs.walk(int(np.flatnonzero(fair.rank == 0)[0]), fair).cycle_cost
+        cost = fs.walk(int(np.flatnonzero(fair.rank == 0)[0]), fair).cycle_cost
+        fs.release_forward()  # the probes go on: their arrays, not the walk's
+        return cost
 
     floor = fs.least_f_segment()  # no C or C′ below it
     if cost == "suffix":
         tau, fair = fs.least(fair_cycle_exists, floor, suffix_bound)
+        fs.end_search()
         lap("search")
         a = int(np.flatnonzero(fair.rank == 0)[0])
         cycle = _vertices(fs.walk(a, fair).cycle)
@@ -104,9 +101,11 @@ def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str,
 
         def run_bound(fair: Fair) -> int:  # C′ of one plan from a first π-visit in W(b)
             walk = fs.walk(int(np.argmin(np.where(start & fair.w, start_cost, np.inf))), fair)
+            fs.release_forward()
             return max(walk.lead_cost, walk.cycle_cost)
 
         b, fair = fs.least(first_visit_in_fair, floor, run_bound)
+        fs.end_search()
         lap("search")
         s0 = int(np.argmin(np.where(start & fair.w, start_cost, np.inf)))
         walk: Walk = fs.walk(s0, fair)
@@ -121,9 +120,11 @@ def plan(prod: Product, cost: str) -> tuple[list[int], list[int], int, dict[str,
         def lex_bound(towards: Fair) -> int:  # C′ of one plan into W(τ*) from a first π-visit
             s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
             walk = fs.walk(s0, star, lead_in=towards, lead_tau=towards.tau)
+            fs.release_forward()
             return max(walk.lead_cost, walk.cycle_cost)
 
         b, towards = fs.least(first_visit_reaches, tau, lex_bound)
+        fs.end_search()
         lap("search")
         s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
         walk = fs.walk(s0, star, lead_in=towards, lead_tau=b)

@@ -11,9 +11,11 @@ numpy per frontier or per chunk of vertices, with no Python object per state or 
 
 1. **Reachability.** A breadth-first search marks the reachable flat ids. Each frontier is
    joined with its system edges and then with the automaton successors of its (label class,
-   automaton state) key (``np.repeat`` joins); the targets are kept only long enough to find the
-   new ones. The marks are a bool per flat id when ``|Q|·|S|`` is moderate, else a ``SortedSet``
-   of the flat ids met (memory per reachable pair, not per pair of the whole product). When the
+   automaton state) key — one broadcast of (system slot × automaton slot) where both successor
+   lists pad to a few slots (``_padded``: road grids, most automata), ``np.repeat`` joins where
+   not; the targets are kept only long enough to find the new ones. The marks are a bool per
+   flat id when ``|Q|·|S|`` is moderate, else a ``SortedSet`` of the flat ids met (memory per
+   reachable pair, not per pair of the whole product). When the
    whole product is small its edges are generated at once and one scipy BFS finds the reachable
    part (no per-level overhead on long, thin systems).
 2. **Numbering and edges.** Reachable flat ids are numbered in increasing order (deterministic);
@@ -112,31 +114,18 @@ class Product:
     def reverse(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the edges into each vertex as CSR: ``(indptr, sources, weight_index)``, sources increasing.
 
-        ``indptr`` is int64 [n + 1]; ``sources`` has ``indices``' dtype and ``weight_index`` the
-        product's, so the reverse graph costs what the forward one does. Built by a counting
-        pass a chunk of source vertices at a time (no argsort of all m edges, whose int64
-        permutation alone would be 8 bytes per edge).
+        ``indptr`` is int32 while the edges number fewer than 2**31 (int64 beyond); ``sources``
+        has ``indices``' width and ``weight_index`` the product's dtype, so the reverse graph
+        costs what the forward one does. Built by scipy's CSR → CSC conversion, one counting pass
+        in compiled code with no per-edge temporary (the data carried are the one-byte weight
+        classes; an argsort of all m edges would need an 8-byte permutation per edge).
         """
-        n, m = self.num_vertices, self.num_edges
-        indptr = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(self.indices, minlength=n), out=indptr[1:])
-        sources = np.empty(m, dtype=self.indices.dtype)
-        weight_index = np.empty(m, dtype=self.weight_index.dtype)
-        fill = indptr[:-1].copy()  # the next free slot of each target's row
-        for lo, hi in _chunks(self.indptr[1:]):
-            e0, e1 = int(self.indptr[lo]), int(self.indptr[hi])
-            order = np.argsort(self.indices[e0:e1], kind="stable")  # by target, sources kept in order
-            target = self.indices[e0:e1][order]
-            first = np.ones(len(target), dtype=bool)
-            np.not_equal(target[1:], target[:-1], out=first[1:])
-            runs = np.flatnonzero(first)
-            counts = np.diff(np.append(runs, len(target)))
-            at = fill[target] + (np.arange(len(target)) - np.repeat(runs, counts))
-            src = np.repeat(np.arange(lo, hi, dtype=sources.dtype), np.diff(self.indptr[lo:hi + 1]))
-            sources[at] = src[order]
-            weight_index[at] = self.weight_index[e0:e1][order]
-            fill[target[runs]] += counts
-        return indptr, sources, weight_index
+        n = self.num_vertices
+        g = sp.csr_matrix((self.weight_index, self.indices, self.indptr), shape=(n, n))
+        c = g.tocsc()
+        del g
+        sources = c.indices if c.indices.dtype == self.indices.dtype else c.indices.astype(self.indices.dtype)
+        return c.indptr, sources, np.asarray(c.data, dtype=self.weight_index.dtype)
 
     def strong_components(self) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(component, cyclic)``: each vertex's strongly connected component, and per component
@@ -201,6 +190,30 @@ def _automaton_table(automaton: Buchi, letters: list[frozenset[str]]) -> tuple[n
     return indptr, targets
 
 
+#: Successor lists are padded to their longest one (``_padded``) while that costs at most this
+#: many slots per list on average beyond the lists' own mean length.
+PAD_SLACK = 1.0
+
+
+def _padded(indptr: np.ndarray, deg: np.ndarray, dst: np.ndarray,
+            weight: np.ndarray | None) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Return CSR lists as a (rows, longest) table padded with -1 (and their weight classes), or
+    ``(None, None)`` when the longest list exceeds the mean length by more than ``PAD_SLACK``."""
+    rows = len(deg)
+    most = int(deg.max()) if rows else 0
+    if not rows or most == 0 or most > len(dst) / rows + PAD_SLACK:
+        return None, None
+    dtype = np.int32 if int(dst.max(initial=0)) < 2**31 else np.int64
+    table = np.full((rows, most), -1, dtype=dtype)
+    w = np.zeros((rows, most), dtype=weight.dtype) if weight is not None else None
+    for j in range(most):  # slot j of every list longer than j
+        r = np.flatnonzero(deg > j)
+        table[r, j] = dst[indptr[r] + j]
+        if w is not None and weight is not None:
+            w[r, j] = weight[indptr[r] + j]
+    return table, w
+
+
 class _Joins:
     """The product's edges out of given flat ids, from the system's CSR and the automaton table."""
 
@@ -217,6 +230,8 @@ class _Joins:
         self.w_table, self.w_index = weight_classes(w_q)
         # product out-degree of (q, s) = deg_T(q) · |δ(s, L(q))|, and per label class the sum over s
         self.per_class = self.t_deg.reshape(len(self.letters), k).sum(axis=1) if k else np.zeros(0, dtype=np.int64)
+        self.q_pad, self.w_pad = _padded(self.q_indptr, self.q_deg, self.dst_q, self.w_index)
+        self.t_pad, _ = _padded(self.t_indptr, self.t_deg, self.t_dst, None)
 
     def degrees(self, q: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Return the product out-degree of each pair ``(q[i], b[i])``."""
@@ -235,6 +250,28 @@ class _Joins:
         edge = edge[row2]
         return row[row2], self.dst_q[edge] * self.k + self.t_dst[succ], edge
 
+    def targets(self, flat: np.ndarray, weights: bool = False) -> tuple[np.ndarray, np.ndarray | None]:
+        """Return the target flat ids of the edges out of ``flat`` in CSR order (rows in order, targets
+        increasing within a row), and with ``weights`` each edge's weight class (``w_index``).
+
+        Where the system's and the automaton's successor lists pad to a few slots each
+        (``_padded``), every pair's edges are one (system slot × automaton slot) block of a
+        broadcast, a dozen numpy calls however many rows; else ``edges``.
+        """
+        if self.q_pad is None or self.t_pad is None:
+            _, dst, edge = self.edges(flat)
+            return dst, self.w_index[edge] if weights else None
+        q, b = np.divmod(flat, self.k)
+        qs = self.q_pad[q]  # (rows, system slots), -1 past the degree
+        bs = self.t_pad[self.cls[q].astype(np.int64) * self.k + b]  # (rows, automaton slots)
+        valid = (qs >= 0)[:, :, None] & (bs >= 0)[:, None, :]
+        dst = (qs.astype(np.int64) * self.k)[:, :, None] + bs[:, None, :]
+        if not weights:
+            return dst[valid], None
+        assert self.w_pad is not None
+        w = np.broadcast_to(self.w_pad[q][:, :, None], valid.shape)
+        return dst[valid], w[valid]
+
 
 def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.ndarray:
     """Return the sorted reachable flat ids by one scipy BFS over the whole (small) product.
@@ -251,8 +288,7 @@ def _reachable_small(joins: _Joins, nq: int, initial_flat: np.ndarray) -> np.nda
     indptr[-1] = indptr[-2] + len(initial_flat)
     indices = np.empty(int(indptr[-1]), dtype=np.int32 if root < 2**31 else np.int64)
     for lo, hi in _chunks(indptr[1:root + 1]):
-        _, dst, _ = joins.edges(everything[lo:hi])
-        indices[indptr[lo]:indptr[hi]] = dst
+        indices[indptr[lo]:indptr[hi]] = joins.targets(everything[lo:hi])[0]
     indices[indptr[root]:] = initial_flat
     g = sp.csr_matrix((np.ones(len(indices), dtype=np.int8), indices, indptr), shape=(root + 1, root + 1))
     order = breadth_first_order(g, root, directed=True, return_predecessors=False)
@@ -274,7 +310,7 @@ def _reachable_levels(joins: _Joins, nq: int, initial_flat: np.ndarray, dense_sl
         q, b = np.divmod(frontier, k)
         parts = []
         for lo, hi in _chunks(np.cumsum(joins.degrees(q, b))):
-            _, dst, _ = joins.edges(frontier[lo:hi])
+            dst = joins.targets(frontier[lo:hi])[0]
             parts.append(unique_sorted(dst[~visited[dst]]) if dense else unique_sorted(dst))
         level = unique_sorted(np.concatenate(parts)) if parts else np.zeros(0, dtype=np.int64)
         if dense:
@@ -290,7 +326,14 @@ def _narrow(flat: np.ndarray, slots: int) -> np.ndarray:
     return flat.astype(np.int32 if slots < 2**31 else np.int64)
 
 
-def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = 4_000_000,
+#: Whole products of at most this many edges are searched by one scipy BFS (``_reachable_small``):
+#: faster than the frontier search on small products (64²–256² road grids: 1.3–2× over 0.02–0.24
+#: s), but its float64 copy of every edge doubles the construction's peak, which matters from
+#: 256² on (170 against 108 bytes per state there).
+FULL_EDGES_MAX = 1 << 20
+
+
+def build_product(system: WeightedTS, automaton: Buchi, pi: Formula, full_edges_max: int = FULL_EDGES_MAX,
                   dense_slots: int = DENSE_SLOTS) -> Product:
     """Return the part of T × B reachable from ``{q0} × S0``.
 
@@ -336,11 +379,11 @@ def _assemble(joins: _Joins, system: WeightedTS, automaton: Buchi, pi: Formula, 
     indices = np.empty(m, dtype=index_dtype)
     weight_index = np.empty(m, dtype=joins.w_index.dtype)
     for lo, hi in _chunks(indptr[1:]):
-        _, dst, edge = joins.edges(flat[lo:hi].astype(np.int64))
+        dst, w = joins.targets(flat[lo:hi].astype(np.int64), weights=True)
         at = slice(int(indptr[lo]), int(indptr[hi]))
         # (dst in flat's dtype: searchsorted would otherwise copy all of flat to a common one)
         indices[at] = number[dst] if number is not None else np.searchsorted(flat, dst.astype(flat.dtype))
-        weight_index[at] = joins.w_index[edge]
+        weight_index[at] = w
     del number
     acc = np.zeros(k, dtype=bool)
     acc[list(automaton.accepting)] = True
