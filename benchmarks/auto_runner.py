@@ -129,7 +129,8 @@ def child(req: dict[str, Any]) -> dict[str, Any]:
 # -- the parent -----------------------------------------------------------------------------------
 def run_one(req: dict[str, Any], timeout: float) -> dict[str, Any]:
     """Run ``req`` in a child under ``timeout`` seconds and ``MEMORY_MB``; return its row."""
-    base = {k: req.get(k) for k in ("family", "n", "mission", "engine")} | {"length_period": req.get("length_period", 8)}
+    base = ({k: req.get(k) for k in ("family", "n", "mission", "engine")}
+            | {"length_period": req.get("length_period", 8)})
 
     def limit() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (MEMORY_MB * 2**20, MEMORY_MB * 2**20))

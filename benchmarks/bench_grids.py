@@ -69,10 +69,11 @@ def growth_per_doubling(rows: list[dict], engine: str, key: str = "seconds") -> 
 def markdown(rows: list[dict], title: str) -> str:
     lines = [f"{title}. `wall s`: the worker's build + translate + solve + verify time; `cpu s`: the "
              "child process's user + system CPU; RSS: the child's peak.", "",
-             "| N | states | engine | status | cost | wall s | cpu s | peak RSS MB | product states | BDD nodes (largest set) | τ probes | agree |",
+             "| N | states | engine | status | cost | wall s | cpu s | peak RSS MB | product states | "
+             "BDD nodes (largest set) | τ probes | agree |",
              "|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
     for r in rows:
-        def c(k, fmt="{}"):
+        def c(k, fmt="{}", r=r):
             v = r.get(k)
             return "–" if v is None else fmt.format(v)
         cost = "–" if r.get("cost") is None else numbers.decimal_text(r["cost"]) or str(r["cost"])
@@ -87,8 +88,8 @@ def markdown(rows: list[dict], title: str) -> str:
     for n in sorted(set(sym) & set(exp)):
         lines.append(f"- N = {n}: {exp[n]['seconds'] / sym[n]['seconds']:.2f}×"
                      f" (memory {exp[n]['peak_rss_mb'] / sym[n]['peak_rss_mb']:.1f}×)")
-    crossover = next((n for n in sorted(set(sym) & set(exp))
-                      if all(exp[k]["seconds"] > sym[k]["seconds"] for k in sorted(set(sym) & set(exp)) if k >= n)), None)
+    both = sorted(set(sym) & set(exp))
+    crossover = next((n for n in both if all(exp[k]["seconds"] > sym[k]["seconds"] for k in both if k >= n)), None)
     lines += ["", f"Crossover (symbolic faster at this and every larger size both finished): "
                   f"{'N = ' + str(crossover) if crossover else 'none measured'}", ""]
     for engine in ("symbolic", "explicit"):
@@ -115,10 +116,12 @@ def plot(rows: list[dict], title: str, path: Path) -> bool:
         if pts:
             xs = [p[0] for p in pts]
             ax_t.loglog(xs, [p[1] for p in pts], marker=marker, color=color, label=f"{engine} (wall)")
-            ax_t.loglog(xs, [p[2] for p in pts], marker=marker, color=color, ls=":", mfc="none", label=f"{engine} (CPU)")
+            ax_t.loglog(xs, [p[2] for p in pts], marker=marker, color=color, ls=":", mfc="none",
+                        label=f"{engine} (CPU)")
             ax_m.loglog(xs, [p[3] for p in pts], marker=marker, color=color, label=engine)
         for r in rows:
-            if r["engine"] == engine and r["status"] in ("timeout", "memory") and not (r.get("message") or "").startswith("not run"):
+            stopped = r["status"] in ("timeout", "memory") and not (r.get("message") or "").startswith("not run")
+            if r["engine"] == engine and stopped:
                 ax_t.axvline(4 * r["grid"] ** 2, color=color, lw=0.8, ls="--")
                 ax_t.text(4 * r["grid"] ** 2, 1, f" {engine}: {r['status']}", color=color, fontsize=7, rotation=90,
                           transform=ax_t.get_xaxis_transform(), va="top")
@@ -151,14 +154,16 @@ def main() -> int:
                           f"-lp{args.length_period}" if args.length_period != 8 else "")
     tag += f"-d{args.density}" if args.density != "0.25" else ""
     title = (f"mission {args.mission}, lot density {args.density}, "
-             + ("every road length drawn" if args.length_period == 0 else f"lengths repeating every {args.length_period}"))
+             + ("every road length drawn" if args.length_period == 0
+                else f"lengths repeating every {args.length_period}"))
     rows_path = out_dir / f"grids-{tag}.jsonl"
     if not args.replot:
         with rows_path.open("a") as fh:
             def on_row(row):
                 fh.write(numbers.dumps(row) + "\n")
                 fh.flush()
-                print(f"grid {row['grid']} {row['engine']}: {row['status']} {row['seconds']} s", file=sys.stderr, flush=True)
+                print(f"grid {row['grid']} {row['engine']}: {row['status']} {row['seconds']} s", file=sys.stderr,
+                      flush=True)
 
             for engine, sizes in (("symbolic", args.symbolic), ("explicit", args.explicit)):
                 if sizes:

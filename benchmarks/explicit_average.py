@@ -24,12 +24,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from symplan.explicit import solve  # noqa: E402
-from symplan.ltl.parse import parse  # noqa: E402
-from symplan.ltl.translate import translate  # noqa: E402
-from symplan.numbers import decimal_text  # noqa: E402
-from symplan.systems.grid import grid_system  # noqa: E402
-from symplan.systems.ts import WeightedTS  # noqa: E402
+from symplan.explicit import solve
+from symplan.ltl.parse import parse
+from symplan.ltl.translate import translate
+from symplan.numbers import decimal_text
+from symplan.systems.grid import grid_system
+from symplan.systems.ts import WeightedTS
 
 GRID_FORMULA = "GF gather & GF upload & G (upload -> X (!upload U gather))"
 RANDOM_FORMULA = "GF p & GF q"

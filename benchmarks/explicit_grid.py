@@ -21,11 +21,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from symplan.explicit import solve  # noqa: E402
-from symplan.ltl.parse import parse  # noqa: E402
-from symplan.ltl.translate import translate  # noqa: E402
-from symplan.numbers import decimal_text  # noqa: E402
-from symplan.systems.grid import grid_system  # noqa: E402
+from symplan.explicit import solve
+from symplan.ltl.parse import parse
+from symplan.ltl.translate import translate
+from symplan.numbers import decimal_text
+from symplan.systems.grid import grid_system
 
 FORMULA = "GF gather & GF upload & G (upload -> X (!upload U gather))"
 
@@ -72,7 +72,8 @@ def main() -> None:
             s = lasso.stats["seconds"]
             print(f"| {n}×{n} | {mode} | {system.num_states} | {lasso.product_states} ({lasso.reachable_states}) "
                   f"| {lasso.stats['pi_states']} | {decimal_text(lasso.cost)} | {decimal_text(lasso.cost_run)} "
-                  f"| {lasso.stats.get('limit_rounds', '–')} | {s['product']:.3f} | {s['search']:.3f} | {s['witness']:.3f} "
+                  f"| {lasso.stats.get('limit_rounds', '–')} | {s['product']:.3f} | {s['search']:.3f} "
+                  f"| {s['witness']:.3f} "
                   f"| {wall:.3f} | {first:.3f} |", flush=True)
         print(f"<!-- grid {n}: system built in {t_build:.2f} s -->")
 
@@ -88,7 +89,7 @@ def ring(n: int) -> None:
                    + [(i, (i + 7) % n, Fraction(5)) for i in range(0, n, 3)])
     system = WeightedTS(tuple(f"s{i}" for i in range(n)), 0, labels, tuple(edges))
     automaton, pi = translate("GF p"), parse("p")
-    system.integer_weights  # the system's own cached view, not the engine's time
+    _ = system.integer_weights  # the system's own cached view, not the engine's time
     for mode in ("suffix", "run", "lex"):
         t = time.perf_counter()
         lasso = solve(system, automaton, pi, mode)
@@ -104,7 +105,8 @@ def compare(args) -> None:
     from symplan.explicit.shortest_paths import LayeredSearch, SegmentGraph, TooLarge, segments_by_join
 
     automaton, pi = translate(FORMULA), parse("upload")
-    print("| grid | limit | segments d0 / d1 | layered (numpy) s | per-S scipy Dijkstra s | paper: D_S→F + D_F→S, min over F s |")
+    print("| grid | limit | segments d0 / d1 | layered (numpy) s | per-S scipy Dijkstra s | "
+          "paper: D_S→F + D_F→S, min over F s |")
     print("|---|---|---|---|---|---|")
     for n in (int(x) for x in args.sizes.split(",")):
         system = grid_system(n, seed=args.seed, density=args.density)

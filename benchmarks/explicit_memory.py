@@ -29,10 +29,10 @@ from pathlib import Path
 if "symplan" not in sys.modules and not any(Path(p, "symplan").is_dir() for p in sys.path[1:] if p):
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout without install
 
-from symplan.explicit import solve  # noqa: E402
-from symplan.ltl.translate import translate  # noqa: E402
-from symplan.systems.grid import explicit_system, grid_spec  # noqa: E402
-from symplan.workloads.grid_missions import mission  # noqa: E402
+from symplan.explicit import solve
+from symplan.ltl.translate import translate
+from symplan.systems.grid import explicit_system, grid_spec
+from symplan.workloads.grid_missions import mission
 
 
 def numpy_grid(spec: object) -> object:
@@ -70,7 +70,7 @@ def main() -> None:
     t = time.perf_counter()
     spec = grid_spec(args.size, seed=args.seed, density=args.density)
     system = numpy_grid(spec) if args.numpy_grid else explicit_system(spec)
-    system.arrays  # type: ignore[attr-defined]  # the system's own cached views belong to the caller's share
+    _ = system.arrays  # type: ignore[attr-defined]  # the system's own cached views belong to the caller's share
     automaton = translate(m.formula)
     build = time.perf_counter() - t
     before, start = peak_mb(), rss_mb()

@@ -73,7 +73,8 @@ print(json.dumps({{"cpu_s": took, "cost": str(lasso.cost), "fair_s": st["seconds
 def run(row: str, tree: Path, timeout: float) -> dict:
     """Run ``row`` in a child process importing ``symplan`` from ``tree``."""
     env = dict(os.environ, PYTHONPATH=f"{tree}{os.pathsep}{os.environ.get('PYTHONPATH', '')}")
-    code = CHILD.format(here=str(HERE), missions=str(ROOT / "encodings" / "missions.toml")) + f"\nassert S.__file__.startswith({str(tree)!r}), S.__file__\n"
+    code = CHILD.format(here=str(HERE), missions=str(ROOT / "encodings" / "missions.toml"))
+    code += f"\nassert S.__file__.startswith({str(tree)!r}), S.__file__\n"
     try:
         # from benchmarks/: ``python -c`` puts the working directory first on sys.path
         out = subprocess.run([sys.executable, "-c", code, row], env=env, cwd=HERE, timeout=timeout,

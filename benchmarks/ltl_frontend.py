@@ -14,12 +14,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "ltl"))
 
-from ltl_random import random_formula, random_lasso  # noqa: E402
-from test_parse import MISSIONS  # noqa: E402
+from ltl_random import random_formula, random_lasso
+from test_parse import MISSIONS
 
-from symplan.ltl.lasso import LassoWord, holds_on_lasso  # noqa: E402
-from symplan.ltl.normal import nnf, simplify, size  # noqa: E402
-from symplan.ltl.parse import parse  # noqa: E402
+from symplan.ltl.lasso import LassoWord, holds_on_lasso
+from symplan.ltl.normal import nnf, simplify, size
+from symplan.ltl.parse import parse
 
 
 def best(fn, repeat: int = 5) -> float:
@@ -37,8 +37,8 @@ def main() -> None:
     print("|---|---|---|---|---|")
     for case, text in sorted(MISSIONS.items()):
         f = parse(text)
-        print(f"| {case} | {1e3 * best(lambda: parse(text)):.2f} | "
-              f"{1e3 * best(lambda: simplify(f)):.2f} | {size(nnf(f))} | {size(simplify(f))} |")
+        print(f"| {case} | {1e3 * best(lambda text=text: parse(text)):.2f} | "
+              f"{1e3 * best(lambda f=f: simplify(f)):.2f} | {size(nnf(f))} | {size(simplify(f))} |")
 
     print("\n| lasso length | mission D on the lasso, ms |")
     print("|---|---|")
@@ -47,7 +47,7 @@ def main() -> None:
     names = ("g1", "g2", "g3", "u1", "u2")
     for n in (10, 1_000, 10_000, 100_000):
         cycle = [frozenset({rng.choice(names)}) for _ in range(n)]
-        print(f"| {n} | {1e3 * best(lambda: holds_on_lasso(d, [], cycle), 3):.2f} |")
+        print(f"| {n} | {1e3 * best(lambda cycle=cycle: holds_on_lasso(d, [], cycle), 3):.2f} |")
 
     rng = random.Random(2)
     pairs = []

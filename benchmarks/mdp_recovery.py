@@ -24,16 +24,16 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from symplan.errors import Infeasible  # noqa: E402
-from symplan.mdp.front import plan_policy  # noqa: E402
-from symplan.mdp.model import car_mdp  # noqa: E402
-from symplan.sim.car import Car  # noqa: E402
-from symplan.sim.failures import FailureModel  # noqa: E402
-from symplan.sim.mission import prepare  # noqa: E402
-from symplan.sim.recovery import recovery_policy  # noqa: E402
-from symplan.sim.trials import run_trials  # noqa: E402
-from symplan.systems.roads import load_roads  # noqa: E402
-from symplan.workloads.cases import load_missions  # noqa: E402
+from symplan.errors import Infeasible
+from symplan.mdp.front import plan_policy
+from symplan.mdp.model import car_mdp
+from symplan.sim.car import Car
+from symplan.sim.failures import FailureModel
+from symplan.sim.mission import prepare
+from symplan.sim.recovery import recovery_policy
+from symplan.sim.trials import run_trials
+from symplan.systems.roads import load_roads
+from symplan.workloads.cases import load_missions
 
 
 def _s(x) -> str:
@@ -60,7 +60,8 @@ def rows_of(case: str, trials: int, cycles: int) -> list[str]:
             try:
                 found = plan_policy(car_mdp(net, failures, car.timing), sim.formula, sim.pi, automaton=sim.automaton)
             except Infeasible:
-                out.append(f"| {case} | {label} | no policy: probability 0 | | | | | {time.process_time() - began:.1f} |")
+                spent = time.process_time() - began
+                out.append(f"| {case} | {label} | no policy: probability 0 | | | | | {spent:.1f} |")
                 continue
             recovery = recovery_policy("policy", policy=found.plan.policy)
             note = f" (probability {_s(found.plan.probability)}, expected {_s(found.plan.policy_average)} s)"

@@ -55,18 +55,22 @@ def main(argv: list[str] | None = None) -> int:
         formula = parse(case["formula"])
         automaton = translate(specification(formula, pi))
         for mode in args.modes.split(","):
-            ref, t_exp = best_of(args.repeat, lambda: explicit_solve(system, automaton, pi, mode))
+            ref, t_exp = best_of(args.repeat, lambda a=automaton, m=mode: explicit_solve(system, a, pi, m))
             for backend, method in [(b, m) for b in args.backends.split(",") for m in args.methods.split(",")]:
-                got, t_sym = best_of(args.repeat, lambda: symbolic_solve(system, automaton, pi, mode, backend=backend, method=method))
+                got, t_sym = best_of(args.repeat, lambda a=automaton, m=mode, b=backend, how=method:
+                                     symbolic_solve(system, a, pi, m, backend=b, method=how))
                 reasons = check(system, formula, pi, got)
-                key = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lambda l: (l.cost, l.cost_run)}[mode]
+                key = {"suffix": lambda x: (x.cost,), "run": lambda x: (x.cost_run,),
+                       "lex": lambda x: (x.cost, x.cost_run)}[mode]
                 if reasons or key(got) != key(ref):
-                    print(f"MISMATCH case {case['case']} {mode} {backend}/{method}: {reasons} {key(got)} vs {key(ref)}", file=sys.stderr)
+                    print(f"MISMATCH case {case['case']} {mode} {backend}/{method}: {reasons} {key(got)} vs {key(ref)}",
+                          file=sys.stderr)
                     return 1
                 s = got.stats
-                print(f"| {case['case']} | {mode} | {automaton.num_states} | {got.product_states} | {got.reachable_states} | "
-                      f"{decimal_text(got.cost)} | {decimal_text(got.cost_run)} | {backend}/{method} | {t_sym:.4f} | {t_exp:.4f} | "
-                      f"{s['probes']} | {s['cost_layers']} | {s['image_ops']} | {s['relation_nodes']} | {s['largest_set_nodes']} |")
+                print(f"| {case['case']} | {mode} | {automaton.num_states} | {got.product_states} | "
+                      f"{got.reachable_states} | {decimal_text(got.cost)} | {decimal_text(got.cost_run)} | "
+                      f"{backend}/{method} | {t_sym:.4f} | {t_exp:.4f} | {s['probes']} | {s['cost_layers']} | "
+                      f"{s['image_ops']} | {s['relation_nodes']} | {s['largest_set_nodes']} |")
     return 0
 
 

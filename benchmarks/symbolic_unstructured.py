@@ -77,7 +77,7 @@ def best_of(repeat: int, fn):
     return result, best
 
 
-KEY = {"suffix": lambda l: (l.cost,), "run": lambda l: (l.cost_run,), "lex": lambda l: (l.cost, l.cost_run)}
+KEY = {"suffix": lambda x: (x.cost,), "run": lambda x: (x.cost_run,), "lex": lambda x: (x.cost, x.cost_run)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -99,8 +99,8 @@ def main(argv: list[str] | None = None) -> int:
     options = {} if args.method is None else {"method": args.method}
     print(f"random systems: out-degree {args.out}, weights 1..{args.max_weight}, density {args.density}, "
           f"seed {args.seed}, best of {args.repeat}; symbolic options {options or 'default'}\n")
-    print("| family | n | case | mode | Büchi | reachable | C | C′ | symbolic s | explicit s | ratio | method | probes | "
-          "cost layers | images | relation nodes | largest set | encode / threshold / witness s |")
+    print("| family | n | case | mode | Büchi | reachable | C | C′ | symbolic s | explicit s | ratio | method | "
+          "probes | cost layers | images | relation nodes | largest set | encode / threshold / witness s |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for family, n in [(f, int(x)) for f in args.families.split(",") for x in args.sizes.split(",")]:
         system = random_system(n, args.seed + n, args.out, args.max_weight, args.density, family)
@@ -108,11 +108,13 @@ def main(argv: list[str] | None = None) -> int:
             formula = missions[case]["formula"]
             automaton = translate(specification(parse(formula), pi))
             for mode in args.modes.split(","):
-                ref, t_exp = best_of(args.repeat, lambda: explicit_solve(system, automaton, pi, mode))
-                got, t_sym = best_of(args.repeat, lambda: symbolic_solve(system, automaton, pi, mode, **options))
+                ref, t_exp = best_of(args.repeat, lambda s=system, a=automaton, m=mode: explicit_solve(s, a, pi, m))
+                got, t_sym = best_of(args.repeat,
+                                     lambda s=system, a=automaton, m=mode: symbolic_solve(s, a, pi, m, **options))
                 reasons = check(system, parse(formula), pi, got)
                 if reasons or KEY[mode](got) != KEY[mode](ref):
-                    print(f"MISMATCH {family} n={n} case {case} {mode}: {reasons} {KEY[mode](got)} vs {KEY[mode](ref)}", file=sys.stderr)
+                    print(f"MISMATCH {family} n={n} case {case} {mode}: {reasons} {KEY[mode](got)} vs {KEY[mode](ref)}",
+                          file=sys.stderr)
                     return 1
                 s = got.stats
                 sec = s["seconds"]

@@ -38,7 +38,8 @@ def ratios(rows: list[dict]) -> list[str]:
         s, e = pair.get("symbolic"), pair.get("explicit")
         if s and e and s["status"] == e["status"] == "ok":
             out.append(f"grid {grid}, {robots} robots: explicit/symbolic CPU = "
-                       f"{e['cpu_seconds'] / s['cpu_seconds']:.2f} ({e['cpu_seconds']:.2f} s / {s['cpu_seconds']:.2f} s)")
+                       f"{e['cpu_seconds'] / s['cpu_seconds']:.2f} "
+                       f"({e['cpu_seconds']:.2f} s / {s['cpu_seconds']:.2f} s)")
     return out
 
 

@@ -20,13 +20,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from symplan.ltl.parse import parse, parse_propositional  # noqa: E402
-from symplan.ltl.translate import translate  # noqa: E402
-from symplan.symbolic.team import ORDERS, solve_team  # noqa: E402
-from symplan.symbolic.team_encoding import STEPS  # noqa: E402
-from symplan.systems.grid import GridView, grid_spec  # noqa: E402
-from symplan.team.model import team_of  # noqa: E402
-from symplan.verify import specification  # noqa: E402
+from symplan.ltl.parse import parse, parse_propositional
+from symplan.ltl.translate import translate
+from symplan.symbolic.team import ORDERS, solve_team
+from symplan.symbolic.team_encoding import STEPS
+from symplan.systems.grid import GridView, grid_spec
+from symplan.team.model import team_of
+from symplan.verify import specification
 
 
 def main() -> int:

@@ -59,8 +59,8 @@ DAC = [
     "!p0 W (p0 W (!p0 W (p0 W G !p0)))",
     "F p2 -> ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | (!p0 U p2)))))))))",
     "F p1 -> (!p1 U (p1 & (!p0 W (p0 W (!p0 W (p0 W G !p0))))))",
-    "G((p1 & F p2) -> ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | (!p0 U p2))))))))))",
-    "G(p1 -> ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | (!p0 W p2) | G p0)))))))))",
+    "G((p1 & F p2) -> ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | (!p0 U p2))))))))))",  # noqa: E501 (a formula of the published list, kept on one line)
+    "G(p1 -> ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | ((!p0 & !p2) U (p2 | ((p0 & !p2) U (p2 | (!p0 W p2) | G p0)))))))))",  # noqa: E501 (a formula of the published list, kept on one line)
     "G p0",
     "F p2 -> (p0 U p2)",
     "G(p1 -> G p0)",
@@ -434,7 +434,8 @@ def main(argv=None) -> int:
             raise AssertionError(f"the u-left n={n} fooling set does not hold")
     out = []
     out.append("## Missions A–G (paper, section 5.2)\n")
-    out.append("| case | states | transitions | plain GO01 (ours, no reductions) | LTL2BA 1.1 | Spot 2.12 `ltl2tgba -B` | seconds |")
+    out.append("| case | states | transitions | plain GO01 (ours, no reductions) | LTL2BA 1.1 | "
+               "Spot 2.12 `ltl2tgba -B` | seconds |")
     out.append("|---|---|---|---|---|---|---|")
     for case, formula in MISSIONS.items():
         s, t, sec = measure(formula)
