@@ -28,6 +28,23 @@ def _solve(*args, **kw):
         return None
 
 
+def _both_procedures(system, automaton, pi, where):
+    """Return the fixpoint procedure's plans in every mode, each equal in cost to the pair table's and checked.
+
+    A mode where one procedure plans, the other must too (else both find no run)."""
+    plans = []
+    for mode in ("suffix", "run", "lex"):
+        ref = _solve(system, automaton, pi, mode, procedure="pairs")
+        got = _solve(system, automaton, pi, mode, procedure="fixpoint")
+        assert (ref is None) == (got is None), f"{where} {mode}"
+        if got is None:
+            continue
+        assert KEY[mode](got) == KEY[mode](ref), f"{where} {mode}: fixpoint {KEY[mode](got)}, pairs {KEY[mode](ref)}"
+        check_lasso(system, automaton, pi, got)
+        plans.append(got)
+    return plans
+
+
 @pytest.mark.parametrize("block", range(4))
 def test_fixpoint_matches_brute_force(block):
     feasible = long_runs = 0
@@ -62,15 +79,7 @@ def test_fixpoint_matches_the_pair_table_on_larger_systems(block):
     for seed in range(block * 30, (block + 1) * 30):
         rng = random.Random(1000 + seed)
         system, automaton, pi = random_system(rng, 20, 120, 3), random_buchi(rng, 4), rng.choice(PIS)
-        for mode in ("suffix", "run", "lex"):
-            ref = _solve(system, automaton, pi, mode, procedure="pairs")
-            got = _solve(system, automaton, pi, mode, procedure="fixpoint")
-            assert (ref is None) == (got is None), f"seed {seed} {mode}"
-            if got is None:
-                continue
-            assert KEY[mode](got) == KEY[mode](ref), f"seed {seed} {mode}: fixpoint {KEY[mode](got)}, pairs {KEY[mode](ref)}"
-            check_lasso(system, automaton, pi, got)
-            compared += 1
+        compared += len(_both_procedures(system, automaton, pi, f"seed {seed}"))
     assert compared >= 30
 
 
@@ -192,15 +201,8 @@ def test_weights_past_int32_costs_plan_as_the_pair_table_does():
                 edges.append((u, v, Fraction(rng.choice((1, 2, 10**9, 10**9)))))
         ts = WeightedTS(tuple(f"q{i}" for i in range(n)), 0, labels, tuple(edges))
         automaton, pi = random_buchi(rng, 3), rng.choice(PIS)
-        for mode in ("suffix", "run", "lex"):
-            table = _solve(ts, automaton, pi, mode, procedure="pairs")
-            fix = _solve(ts, automaton, pi, mode, procedure="fixpoint")
-            assert (table is None) == (fix is None), f"seed {seed} {mode}"
-            if fix is None:
-                continue
+        for fix in _both_procedures(ts, automaton, pi, f"seed {seed}"):
             assert fix.stats["procedure"] == "fixpoint"
-            assert KEY[mode](fix) == KEY[mode](table), f"seed {seed} {mode}"
-            check_lasso(ts, automaton, pi, fix)
             compared += 1
             wide += fix.cost >= 2**31
     assert compared >= 20 and wide >= 3
