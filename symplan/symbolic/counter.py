@@ -52,7 +52,7 @@ from .threshold import bisect_threshold, least_integer_threshold
 from .witness import State, nearest_state, ring_path
 
 __all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "prefers_counter", "RADII",
-           "HANDOVER_PROBES", "IRREGULAR"]
+           "HANDOVER_PROBES", "IRREGULAR", "TEAM_COMPONENTS"]
 
 #: the balls' radii in steps (module docstring), then every fair state
 RADII = (16, 64, 256)
@@ -63,10 +63,12 @@ IRREGULAR = 10
 MIN_COUNTER_BITS = 4
 #: failing probes after which the rule's counter search hands over to the pair table
 HANDOVER_PROBES = 16
+#: independent systems (a team's robots) from which the rule runs the counter procedure
+TEAM_COMPONENTS = 3
 
 
-def prefers_counter(relation_nodes: int, state_bits: int) -> bool:
-    """Tell whether the default rule runs the counter procedure: the relation is irregular.
+def prefers_counter(relation_nodes: int, state_bits: int, components: int = 1) -> bool:
+    """Tell whether the default rule runs the counter procedure: the relation is irregular, or a team of three or more.
 
     Relation nodes per squared state bit separate the measured families cleanly: 2.4–4.3 on
     road grids whose lengths repeat and on far lots (the pair table's source bits share the
@@ -74,8 +76,15 @@ def prefers_counter(relation_nodes: int, state_bits: int) -> bool:
     65–316 on unstructured systems (the counter was 1.1–6× faster). The counter's cost grows
     with the optimum, so the rule's search hands over to the pair table (``Handover``) after
     ``HANDOVER_PROBES`` failing probes (thresholds past ~40 least weights).
+
+    A team of ``TEAM_COMPONENTS`` or more robots (``components``, ``SystemEncoding.components``)
+    also goes to the counter: the pair table's source bits double every robot's bits, and the
+    counter's probes near the initial states find a team's cycles without the whole team's
+    fixpoint (three robots on road grids: 4×4 7.9 s against 14.4 s, 8×8 32 against 33–41 s,
+    16×16 48 s against more than 45 minutes, 32×32 42 s). Two robots stay with the pair table
+    (8×8 0.3 against 1.8 s, 64×64 0.9 against 68 s, 256×256 2.5 against 56 s).
     """
-    return relation_nodes >= IRREGULAR * state_bits * state_bits
+    return relation_nodes >= IRREGULAR * state_bits * state_bits or components >= TEAM_COMPONENTS
 
 
 class Handover(Exception):

@@ -70,8 +70,9 @@ def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, co
         least memory) or ``"counter"`` (the cost since the last π-visit as counter bits, one
         Büchi fixpoint per probe; no segments). Default: the rule of ``counter.prefers_counter``
         — ``counter`` when the relation is irregular (relation nodes ≥ 10 × state bits²:
-        aperiodic grids, unstructured systems), handing over to ``pairs`` after 16 failing
-        probes; ``pairs`` otherwise (structured encodings, large optima).
+        aperiodic grids, unstructured systems) or the system a team of three or more robots,
+        handing over to ``pairs`` after 16 failing probes; ``pairs`` otherwise (structured
+        encodings, two robots, large optima).
     max_memory : CUDD's memory ceiling in bytes (default 2 GiB); beyond it ``ResourceLimit``.
     count_reachable : also compute the whole reachable product and report its size in
         ``Lasso.reachable_states`` (else ``None``: the plan never needs that set, and on large
@@ -113,8 +114,8 @@ class _Solver:
         self.p = Product(self.mgr, self.layout, encoding, automaton, pi)
         #: the procedure, and how it was chosen: ``given``, or by the default rule (``rule``)
         self.method_rule = "given" if method is not None else "rule"
-        self.method = method if method is not None else (
-            "counter" if prefers_counter(self.p.relation_nodes, self.layout.state_bits) else "pairs")
+        counter = prefers_counter(self.p.relation_nodes, self.layout.state_bits, encoding.components)
+        self.method = method if method is not None else ("counter" if counter else "pairs")
         self._lap("encode")
 
     def _lap(self, phase: str) -> None:

@@ -223,3 +223,18 @@ def test_an_option_of_the_explicit_engine_is_refused_by_name():
 
     with pytest.raises(ModelError, match="unknown option.*max_team_states"):
         plan_team([explicit_system(grid_spec(2))] * 2, "GF r1.gather", "upload", engine="symbolic", max_team_states=9)
+
+
+@pytest.mark.parametrize("mode", ["suffix", "run", "lex"])
+def test_three_robots_take_the_counter_by_the_rule_and_two_the_pair_table(mode):
+    spec = grid_spec(3, seed=3)
+    key = {"suffix": lambda p: p.cost, "run": lambda p: p.cost_run, "lex": lambda p: (p.cost, p.cost_run)}[mode]
+    for k, method in ((2, "pairs"), (3, "counter")):
+        robots = team_of({f"r{i + 1}": GridView(spec.corner_start(i)) for i in range(k)})
+        formula = " & ".join(f"GF r{i + 1}.gather" for i in range(k))
+        automaton, pi = _automaton(formula, "upload"), parse_propositional("upload")
+        got = solve_team(robots, automaton, pi, mode)
+        assert (got.stats["method"], got.stats["method_rule"]) == (method, "rule"), k
+        other = solve_team(robots, automaton, pi, mode, method="pairs" if method == "counter" else "counter")
+        assert key(got) == key(other), k
+        assert check_team(robots, formula, pi, _plan(robots, got, mode)) == [], k
