@@ -164,6 +164,27 @@ def run_rows(requests: Iterable[dict[str, Any]], timeout: float, skip_after_fail
     return rows
 
 
+def run_in_tree(code: str, arg: str, tree: Path, timeout: float) -> dict[str, Any]:
+    """Run ``python -c code arg`` importing ``symplan`` from ``tree``; return its last JSON line plus ``status``.
+
+    ``code`` must import ``symplan.symbolic as S``: the child asserts it came from ``tree``, so a
+    before/after comparison cannot silently time the same code twice. ``status`` is ``ok``,
+    ``timeout`` or ``error: <the child's last stderr line>``.
+    """
+    env = dict(os.environ, PYTHONPATH=f"{tree}{os.pathsep}{os.environ.get('PYTHONPATH', '')}")
+    code += f"\nassert S.__file__.startswith({str(tree)!r}), S.__file__\n"
+    try:
+        # run from benchmarks/: ``python -c`` puts the working directory first on sys.path, and the
+        # checkout's root there would shadow the tree asked for
+        out = subprocess.run([sys.executable, "-c", code, arg], env=env, cwd=HERE, timeout=timeout,
+                             capture_output=True, text=True, check=True)
+    except subprocess.TimeoutExpired:
+        return {"status": "timeout"}
+    except subprocess.CalledProcessError as e:
+        return {"status": "error: " + (e.stderr.strip().splitlines() or ["?"])[-1][:160]}
+    return json.loads(out.stdout.strip().splitlines()[-1]) | {"status": "ok"}
+
+
 def _cell(row: dict | None) -> str:
     if row is None:
         return "—"

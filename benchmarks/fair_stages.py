@@ -19,11 +19,9 @@ fixpoint over {F, π}); the optimum must agree. Rows:
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
+
+from auto_runner import run_in_tree
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -72,18 +70,8 @@ print(json.dumps({{"cpu_s": took, "cost": str(lasso.cost), "fair_s": st["seconds
 
 def run(row: str, tree: Path, timeout: float) -> dict:
     """Run ``row`` in a child process importing ``symplan`` from ``tree``."""
-    env = dict(os.environ, PYTHONPATH=f"{tree}{os.pathsep}{os.environ.get('PYTHONPATH', '')}")
     code = CHILD.format(here=str(HERE), missions=str(ROOT / "encodings" / "missions.toml"))
-    code += f"\nassert S.__file__.startswith({str(tree)!r}), S.__file__\n"
-    try:
-        # from benchmarks/: ``python -c`` puts the working directory first on sys.path
-        out = subprocess.run([sys.executable, "-c", code, row], env=env, cwd=HERE, timeout=timeout,
-                             capture_output=True, text=True, check=True)
-    except subprocess.TimeoutExpired:
-        return {"status": "timeout"}
-    except subprocess.CalledProcessError as e:
-        return {"status": "error", "message": (e.stderr.strip().splitlines() or ["?"])[-1][:160]}
-    return {"status": "ok"} | json.loads(out.stdout.strip().splitlines()[-1])
+    return run_in_tree(code, row, tree, timeout)
 
 
 def main() -> None:

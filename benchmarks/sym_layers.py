@@ -19,10 +19,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
+
+from auto_runner import run_in_tree
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -51,21 +50,7 @@ print(json.dumps({{"cpu_s": best, "cost": str(lasso.cost), "cost_run": str(lasso
 
 def run(req: dict, tree: Path | None, timeout: float) -> dict:
     """Run ``req`` in a child process importing ``symplan`` from ``tree`` (default: this checkout)."""
-    env = dict(os.environ)
-    tree = ROOT if tree is None else tree
-    env["PYTHONPATH"] = f"{tree}{os.pathsep}{env.get('PYTHONPATH', '')}"
-    code = CHILD.format(here=str(HERE))
-    code += f"\nassert S.__file__.startswith({str(tree)!r}), S.__file__\n"
-    try:
-        # run from benchmarks/: ``python -c`` puts the working directory first on sys.path, and the
-        # checkout's root there would shadow the tree asked for
-        out = subprocess.run([sys.executable, "-c", code, json.dumps(req)], env=env, cwd=HERE, timeout=timeout,
-                             capture_output=True, text=True, check=True)
-    except subprocess.TimeoutExpired:
-        return {"status": "timeout"}
-    except subprocess.CalledProcessError as e:
-        return {"status": "error: " + (e.stderr.strip().splitlines() or ["?"])[-1]}
-    return json.loads(out.stdout.strip().splitlines()[-1]) | {"status": "ok"}
+    return run_in_tree(CHILD.format(here=str(HERE)), json.dumps(req), ROOT if tree is None else tree, timeout)
 
 
 def main() -> None:
