@@ -94,20 +94,23 @@ def plan(prod: Product, cost: str,
     start, start_cost, lead = _first_visits(prod, fs)
     if not start.any():
         raise Infeasible()
+
+    def cheapest_start(w: np.ndarray) -> int:  # the first π-visit in ``w`` reached at least cost
+        return int(np.argmin(np.where(start & w, start_cost, np.inf)))
     if cost == "run":
         def first_visit_in_fair(b: int, warm: Fair | None) -> Fair | None:
             w = fs.fair(b, None if warm is None else warm.w)
             return w if (w.w & start).any() else None
 
         def run_bound(fair: Fair) -> int:  # C′ of one plan from a first π-visit in W(b)
-            walk = fs.walk(int(np.argmin(np.where(start & fair.w, start_cost, np.inf))), fair)
+            walk = fs.walk(cheapest_start(fair.w), fair)
             fs.release_forward()
             return max(walk.lead_cost, walk.cycle_cost)
 
         b, fair = fs.least(first_visit_in_fair, floor, run_bound)
         fs.end_search()
         lap("search")
-        s0 = int(np.argmin(np.where(start & fair.w, start_cost, np.inf)))
+        s0 = cheapest_start(fair.w)
         walk: Walk = fs.walk(s0, fair)
     else:
         tau, star = fs.least(fair_cycle_exists, floor, suffix_bound)
@@ -118,7 +121,7 @@ def plan(prod: Product, cost: str,
             return Fair(b, y, rank) if (y & start).any() else None
 
         def lex_bound(towards: Fair) -> int:  # C′ of one plan into W(τ*) from a first π-visit
-            s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
+            s0 = cheapest_start(towards.w)
             walk = fs.walk(s0, star, lead_in=towards, lead_tau=towards.tau)
             fs.release_forward()
             return max(walk.lead_cost, walk.cycle_cost)
@@ -126,7 +129,7 @@ def plan(prod: Product, cost: str,
         b, towards = fs.least(first_visit_reaches, tau, lex_bound)
         fs.end_search()
         lap("search")
-        s0 = int(np.argmin(np.where(start & towards.w, start_cost, np.inf)))
+        s0 = cheapest_start(towards.w)
         walk = fs.walk(s0, star, lead_in=towards, lead_tau=b)
     prefix = lead(s0)[:-1] + _vertices(walk.lead)
     lap("witness")
