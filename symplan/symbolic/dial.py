@@ -87,13 +87,18 @@ class SegmentLayers(CostLayers):
         super().__init__(product, forward, bound)
         lay = product.layout
         mgr = self.mgr
-        # every raw item is an image, hence a valid state: a region holding them all restricts nothing
-        self.region = None if product.valid & ~region == mgr.false else region
+        self.region: Any = None
+        self.restrict(region)
         self.accepting = product.accepting
         self.flag = mgr.bdd.var(lay.flag)
         self._fv = [lay.flag]
         #: the items settled so far, and every (v, 0) whose (v, 1) is settled: none of them is new again
         self.blocked = mgr.false
+
+    def restrict(self, region: Any) -> None:
+        """Settle only items inside ``region`` from the next layer on."""
+        # every raw item is an image, hence a valid state: a region holding them all restricts nothing
+        self.region = None if self.product.valid & ~region == self.mgr.false else region
 
     @property
     def settled(self) -> Any:

@@ -96,6 +96,15 @@ class PairTable:
         """Every item settled so far."""
         return self.search.settled
 
+    def restrict(self, region: Any) -> None:
+        """Keep the segments' interiors inside ``region`` from the next layer on.
+
+        Exact for a region that holds every state from which a fair S-state is reachable (the fair
+        states: a state reaching a fair one is fair): what it cuts leads to no fair cycle.
+        """
+        self.region = region
+        self.search.restrict(region)
+
     def extend_to(self, bound: int) -> None:
         """Settle every cost layer up to ``bound``."""
         while self.search and self.search.least() <= bound:

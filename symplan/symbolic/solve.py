@@ -46,6 +46,8 @@ from .witness import (State, expand_segment, fair_cycle, lasso_costs, nearest_st
 __all__ = ["solve", "METHODS"]
 
 METHODS = ("pairs", "seg", "counter")
+#: failing probes of the pair table before the fair states are computed (``_Solver._probe_failed``)
+FAIR_AFTER_FAILURES = 3
 
 
 def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
@@ -119,9 +121,11 @@ class _Solver:
         self._lap("encode")
 
     def _lap(self, phase: str) -> None:
+        """Add the time and images since the last lap to ``phase`` (a phase may be lapped more than once)."""
         now, counters = time.perf_counter(), self.mgr.counters
-        counters.seconds[phase] = now - self.clock
-        counters.phase_images[phase] = counters.image_ops - sum(counters.phase_images.values())
+        counters.seconds[phase] = counters.seconds.get(phase, 0.0) + now - self.clock
+        counters.phase_images[phase] = (counters.phase_images.get(phase, 0) + counters.image_ops
+                                        - sum(counters.phase_images.values()))
         self.clock = now
 
     def run(self, count_reachable: bool = False) -> Lasso:
@@ -136,32 +140,41 @@ class _Solver:
             self.system_reachable = mgr.count(system_reach & ~p.silent, len(self.layout.system_cur_vars))
             within = within & system_reach
             self._lap("system_reach")
-        fair = fair_states(p, within, [p.accepting, p.pi], stages=[p.acceptance_stages])
-        self._lap("fair")
+        self.within = within
         # The states the initial ones reach, explored only as far as the probes ask.
         reach = self.forward = ForwardSearch(p, p.initial)
-        if fair == mgr.false or reach.meet(fair) == mgr.false:
-            raise Infeasible()
+        self.fair: Any = None
+        if self.method == "pairs":
+            # The pair table's probes decide fairness themselves (their fixpoint over the segment
+            # graph), so the Emerson–Lei fair states are only computed once probes keep failing
+            # (``_probe_failed``): they prove "no run" early, nothing else needs them. The cheap
+            # cases of "no run" are told at once.
+            if p.accepting & within == mgr.false or p.pi & within == mgr.false or p.initial == mgr.false:
+                raise Infeasible()
+            self._lap("fair")
+        else:
+            self._fair_states()
         self._lap("reach")
-        s = self.s = p.pi & fair
-        self.fair = fair
+        region = self.region = within if self.fair is None else self.fair
+        s = self.s = p.pi & region
+        self.failed_probes = 0
         lower = 0  # every threshold below is known to fail
         if self.method == "counter":  # no segments: a cost counter reset at π (counter.py)
             self.table = None
             first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
             try:
-                prefix, suffix, want = counter_plan(p, self.cost, fair, reach, first, self._upper(), self._lap,
+                prefix, suffix, want = counter_plan(p, self.cost, self.fair, reach, first, self._upper(), self._lap,
                                                     handover=self.method_rule == "rule")
                 self._lap("witness")
                 return self._finish(prefix, suffix, want, None, count_reachable)
             except Handover as h:  # the rule's counter search met a large optimum
                 self.method, lower = "pairs", h.lower
         if self.method == "pairs":
-            self.table = PairTable(p, s, fair)
+            self.table = PairTable(p, s, region)
             search = partial(least_threshold, self.table)
         else:
             self.table = None
-            segments = self.segments = BoundedSegments(p, s, fair)
+            segments = self.segments = BoundedSegments(p, s, region)
             search = partial(least_integer_threshold, segments, upper=self._upper())
         # First π-visits (the transient counts for run and lex), explored only as far as asked.
         first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
@@ -169,7 +182,7 @@ class _Solver:
         def fair_cycle_exists(g: Any, warm: Any) -> Any:
             # a fair cycle of segments ≤ τ that a run can reach (the fixpoint ran on valid states)
             w = fair_segment_states(g, s if warm is None else warm)
-            return w if reach.meet(w) != mgr.false else None
+            return w if reach.meet(w) != mgr.false else self._probe_failed()
 
         if self.cost == "suffix":
             tau, _, w = search(fair_cycle_exists, lower=lower)
@@ -180,7 +193,7 @@ class _Solver:
         elif self.cost == "run":
             def holds(g: Any, warm: Any) -> Any:
                 w = fair_segment_states(g, s if warm is None else warm[0])
-                return (w, hit) if (hit := first.meet(w)) != mgr.false else None
+                return (w, hit) if (hit := first.meet(w)) != mgr.false else self._probe_failed()
 
             b, _, (w, hit) = search(holds, lower=lower)
             self._lap("threshold")
@@ -202,6 +215,29 @@ class _Solver:
             want = (tau, b)
         self._lap("witness")
         return self._finish(prefix, suffix, want, table, count_reachable)
+
+    def _fair_states(self) -> Any:
+        """Compute the fair states (``self.fair``); raise ``Infeasible`` when the initial states reach none."""
+        p, mgr = self.p, self.mgr
+        fair = self.fair = fair_states(p, self.within, [p.accepting, p.pi], stages=[p.acceptance_stages])
+        self._lap("fair")
+        if fair == mgr.false or self.forward.meet(fair) == mgr.false:
+            raise Infeasible()
+        return fair
+
+    def _probe_failed(self) -> None:
+        """Count a failing probe of the pair table; after ``FAIR_AFTER_FAILURES`` compute the fair states.
+
+        Exact without them: a state on a segment between fair S-states is fair itself, so the
+        region cuts only segments no fair cycle uses. They are what proves "no run" early, though
+        (else only the complete table does): so once probes keep failing, they are computed, an
+        empty or unreached set raises ``Infeasible``, and the table's search continues inside them.
+        """
+        self.failed_probes += 1
+        if self.fair is None and self.failed_probes >= FAIR_AFTER_FAILURES and self.table is not None:
+            self._lap("threshold")
+            self.table.restrict(self._fair_states())
+        return None
 
     def _upper(self) -> int:
         """Return a bound on the optimum: a minimum-cost segment visits each valid product state at most once."""
@@ -229,7 +265,7 @@ class _Solver:
         """
         table = self.table
         if table is None:
-            table = PairTable(self.p, self.s, self.fair, sources=sources)
+            table = PairTable(self.p, self.s, self.region, sources=sources)
         table.extend_to(max(taus))
         graphs = []
         for tau in taus:
