@@ -92,6 +92,7 @@ class SegmentLayers(CostLayers):
         self.accepting = product.accepting
         self.flag = mgr.bdd.var(lay.flag)
         self._fv = [lay.flag]
+        self._flag_set = {lay.flag: True}
         #: the items settled so far, and every (v, 0) whose (v, 1) is settled: none of them is new again
         self.blocked = mgr.false
 
@@ -119,7 +120,7 @@ class SegmentLayers(CostLayers):
             new &= self.region
         # entering an accepting state sets the flag
         new = mgr.bdd.ite(self.accepting, mgr.exist(self._fv, new) & flag, new) & ~self.blocked
-        through_f = mgr.exist(self._fv, new & flag)  # the states newly settled with the flag set
+        through_f = mgr.bdd.let(self._flag_set, new)  # the states newly settled with the flag set (a cofactor)
         if through_f != mgr.false:
             new &= flag | ~through_f  # (v, 0) is dominated by (v, 1) at the same cost
             self.blocked |= through_f

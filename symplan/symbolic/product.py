@@ -82,6 +82,7 @@ class Product:
         self.step_nodes = len(step)
         #: the partitions' nodes one by one (a node shared by two weights counts twice)
         self.partition_nodes = sum(len(r) for r in parts.values())
+        self._cubes: dict[tuple[tuple[int, ...], str], Any] = {}
 
     # -- images ---------------------------------------------------------------------------
     def post(self, x: Any, r: Any = None) -> Any:
@@ -95,6 +96,23 @@ class Product:
         lay = self.layout
         return self.mgr.and_exists(self.mgr.let(lay.cur_to_nxt, x), self.step if r is None else r, lay.nxt_vars)
 
+    def pre_state(self, q: tuple[int, ...], r: Any = None) -> Any:
+        """Return the predecessors of the one state ``q`` through ``r`` (default: any weight)."""
+        lay = self.layout
+        return self.mgr.and_exists(self.cube(q, "nxt"), self.step if r is None else r, lay.nxt_vars)
+
+    def cube(self, q: tuple[int, ...], copy: str = "cur") -> Any:
+        """Return the BDD of the one state ``q`` over the ``copy`` bits (``Layout.cube``, kept per state).
+
+        The witness builds a state's cube several times (its segment's backtracking, the prefix,
+        the cost check's edges and labels): building one costs about an image of a small set.
+        """
+        key = (q, copy)
+        u = self._cubes.get(key)
+        if u is None:
+            u = self._cubes[key] = self.layout.cube(q, copy)
+        return u
+
     def system_reachable(self) -> Any:
         """Return the system states reachable from the initial ones, over the system relation alone.
 
@@ -105,8 +123,7 @@ class Product:
 
     def edge_weight(self, p: tuple[int, ...], q: tuple[int, ...]) -> int | None:
         """Return the least integer weight of the product edge p → q (``None`` if there is none)."""
-        lay = self.layout
-        edge = lay.cube(p) & lay.cube(q, "nxt")
+        edge = self.cube(p) & self.cube(q, "nxt")
         for w, r in self.parts.items():
             if edge & r != self.mgr.false:
                 return w
@@ -114,7 +131,7 @@ class Product:
 
     def contains(self, u: Any, p: tuple[int, ...]) -> bool:
         """Tell whether the concrete state ``p`` is in the set ``u``."""
-        return self.layout.cube(p) & u != self.mgr.false
+        return self.cube(p) & u != self.mgr.false
 
 
 def acceptance_stages(automaton: Buchi, layout: Layout) -> tuple[Any, ...]:

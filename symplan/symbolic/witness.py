@@ -85,7 +85,8 @@ def segment_path(g: SegmentGraph, p: Product, start: State, targets: Any, region
 def expand_segment(table: PairTable, a: State, b: State, through_f: bool, tau: int) -> list[State]:
     """Return a minimum-cost concrete segment ``[a, …, b]`` (through F if asked) of cost ≤ ``tau``."""
     p, mgr, lay = table.product, table.mgr, table.layout
-    pair = mgr.let(lay.cur_to_src, lay.cube(a)) & lay.cube(b)
+    src = p.cube(a, "src")
+    pair = src & p.cube(b)
     want = pair & table.flag if through_f else pair
     for cost, arrived in zip(table.costs, table.arrivals):
         if cost > tau:
@@ -96,20 +97,18 @@ def expand_segment(table: PairTable, a: State, b: State, through_f: bool, tau: i
             break
     else:
         raise RuntimeError(f"internal error: no segment of cost <= {tau} between the chosen S-states")
-    src = mgr.let(lay.cur_to_src, lay.cube(a))
     path, state = [b], b
     while cost > 0:
+        allowed = src & _flag_before(table, state, flag)
         for w, r in p.parts.items():
             c0 = cost - w
-            if c0 < 0:
+            if c0 < 0 or (c0 > 0 and c0 not in table.layers):
                 continue
-            if c0 == 0:
-                pred = table.seeds & src
-            elif c0 in table.layers:
-                pred = table.layers[c0] & src & ~table.s
-            else:
+            # the state's few predecessors first: every conjunction after it is with a small set
+            pred = p.pre_state(state, r) & allowed
+            if pred == mgr.false:
                 continue
-            pred &= p.pre(lay.cube(state), r) & _flag_before(table, state, flag)
+            pred = pred & table.seeds if c0 == 0 else pred & table.layers[c0] & ~table.s
             if pred != mgr.false:
                 pick = mgr.pick(pred, lay.cur_vars + (lay.flag,))
                 state, flag, cost = lay.decode(pick), pick[lay.flag], c0
@@ -140,11 +139,10 @@ def ring_path(p: Product, search: ForwardSearch, targets: Any) -> list[State]:
     The rings are the search's own (resumed only if ``targets`` lies beyond them); a path steps
     only out of states the search expanded (not out of its ``stop`` states).
     """
-    lay = p.layout
     k = _first_ring(p, search, targets)
     path = [pick_state(p, search.rings[k] & targets)]
     for j in range(k - 1, -1, -1):
-        path.append(pick_state(p, search.rings[j] & ~search.stop & search.g.pre(lay.cube(path[-1]))))
+        path.append(pick_state(p, search.rings[j] & ~search.stop & search.g.pre(p.cube(path[-1]))))
     return path[::-1]
 
 
