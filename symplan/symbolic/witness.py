@@ -136,13 +136,15 @@ def nearest_state(p: Product, search: ForwardSearch, targets: Any) -> State:
 def ring_path(p: Product, search: ForwardSearch, targets: Any) -> list[State]:
     """Return a fewest-step path from ``search``'s initial states into ``targets``, backtracked through its rings.
 
-    The rings are the search's own (resumed only if ``targets`` lies beyond them); a path steps
-    only out of states the search expanded (not out of its ``stop`` states).
+    The rings are the search's own (a search over the product ``p``; resumed only if ``targets``
+    lies beyond them); a path steps only out of states the search expanded (not out of its
+    ``stop`` states).
     """
     k = _first_ring(p, search, targets)
     path = [pick_state(p, search.rings[k] & targets)]
     for j in range(k - 1, -1, -1):
-        path.append(pick_state(p, search.rings[j] & ~search.stop & search.g.pre(p.cube(path[-1]))))
+        # the state's few predecessors first, then the (larger) ring
+        path.append(pick_state(p, p.pre_state(path[-1]) & search.rings[j] & ~search.stop))
     return path[::-1]
 
 
@@ -177,7 +179,7 @@ class CheapestPaths:
 
     def to(self, targets: Any) -> list[State]:
         """Return a least-cost path into ``targets`` (``RuntimeError`` when none is reachable)."""
-        p, mgr, lay = self.p, self.p.mgr, self.p.layout
+        p, mgr = self.p, self.p.mgr
         hit, c = mgr.false, -1
         for c, layer in self.layers.items():  # noqa: B007 (c is read after the loop)  # in increasing cost
             hit = layer & targets
@@ -200,7 +202,7 @@ class CheapestPaths:
         while c > 0:
             for w, r in p.parts.items():
                 if c - w in self.layers:
-                    pred = self.layers[c - w] & self.expandable & p.pre(lay.cube(state), r)
+                    pred = p.pre_state(state, r) & self.layers[c - w] & self.expandable
                     if pred != mgr.false:
                         state, c = pick_state(p, pred), c - w
                         path.append(state)
