@@ -1,14 +1,17 @@
 """Plan an optimal run symbolically: encode, reach, check fairness, search τ, extract the witness.
 
     fair       Fair  = Emerson–Lei over {F, S} inside the valid states; ``Infeasible`` at once
-               when it is empty or the initial states reach none of it
+               when it is empty or the initial states reach none of it. The pair table computes
+               it only after 3 failing probes (``FAIR_AFTER_FAILURES``): its probes decide
+               fairness on the segment graph, and until then its region is every valid state
+               (far lots, mission D 64²: 1,144 of 2,700 images saved)
     reach      on demand: one resumable forward search from the initial states answers each
                probe's "is W(τ) reachable" and stops at the first ring that meets it; the whole
                reachable set Reach = μX. Init ∪ Post(X) only with ``count_reachable`` (on a road
                grid it costs ~2N images, the answer a few rings)
-    threshold  segments between S-states (S = π ∩ Fair) — the pair table (``pairs``) or a bounded
-               search per fixpoint step (``seg``) — and the least τ (exponential then binary
-               search) for the cost mode:
+    threshold  segments between S-states (S = π ∩ Fair, or π for the pair table) — the pair
+               table (``pairs``) or a bounded search per fixpoint step (``seg``) — and the least
+               τ (exponential then binary search) for the cost mode:
                  suffix  C:  a fair cycle of segments ≤ τ            (W(τ) ≠ ∅)
                  run     C′: a first π-visit inside W(τ)              (the time before it is free)
                  lex     C′ among the C-optimal runs: τ* for C, then the least b ≥ τ* such that a
@@ -155,8 +158,13 @@ class _Solver:
         else:
             self._fair_states()
         self._lap("reach")
-        region = self.region = within if self.fair is None else self.fair
-        s = self.s = p.pi & region
+        if self.fair is None:
+            # π-states without a successor end no run (a violation of the mission leaves the
+            # automaton no edge): one image keeps their segments, and their costs, out of the table
+            region, s = within, p.pi & within & p.pre(within)
+        else:
+            region, s = self.fair, p.pi & self.fair
+        self.region, self.s = region, s
         self.failed_probes = 0
         lower = 0  # every threshold below is known to fail
         if self.method == "counter":  # no segments: a cost counter reset at π (counter.py)
