@@ -118,8 +118,12 @@ class SegmentLayers(CostLayers):
         mgr.counters.fixpoint_iterations += 1
         if self.region is not None:
             new &= self.region
-        # entering an accepting state sets the flag
-        new = mgr.bdd.ite(self.accepting, mgr.exist(self._fv, new) & flag, new) & ~self.blocked
+        # entering an accepting state sets the flag: ite(F, ∃flag. new ∧ flag, new), written so that
+        # the common layer, which enters no accepting state, pays one conjunction for it
+        entering = new & self.accepting
+        if entering != mgr.false:
+            new = (new & ~self.accepting) | (mgr.exist(self._fv, entering) & flag)
+        new &= ~self.blocked
         through_f = mgr.bdd.let(self._flag_set, new)  # the states newly settled with the flag set (a cofactor)
         if through_f != mgr.false:
             new &= flag | ~through_f  # (v, 0) is dominated by (v, 1) at the same cost
