@@ -80,7 +80,9 @@ class SegmentLayers(CostLayers):
     one set, ``blocked``: (v, 1) settled blocks (v, 0) and (v, 1) alike, so a layer's new items
     are its candidates outside it, and the flag-1 ones among them block their (v, 0) in the same
     layer (10 BDD operations per layer instead of 16: far lots 1.0–1.2× faster whole solves,
-    64² and 256², missions A and D).
+    64² and 256², missions A and D). The flag-1 states of a layer are one cofactor, and a layer
+    that enters no accepting state (most of them) skips the flag rule after one conjunction: 7
+    operations, far lots 64² 1.0–1.1× (same runs).
     """
 
     def __init__(self, product: Any, region: Any, forward: bool = True, bound: int | None = None):
