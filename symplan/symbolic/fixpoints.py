@@ -62,7 +62,8 @@ def fair_states(g: Any, within: Any, conditions: Sequence[Any], stages: Sequence
     """Return the states of ``within`` with a path inside ``within`` visiting each condition infinitely often.
 
     Emerson–Lei: νZ. Z ∧ ⋀_A EX E[Z U (Z ∧ A)]. Over {F, S} it answers "is there any run at
-    all" before a threshold search starts, and every state of an accepting run lies in it.
+    all" (before the counter's and ``seg``'s threshold searches, after a few failing probes of
+    the pair table's), and every state of an accepting run lies in it.
     ``stages[i]``, when given, is the saturation order of ``until`` toward condition ``i``.
     """
     mgr = g.mgr
