@@ -186,14 +186,16 @@ class _Solver:
             search = partial(least_integer_threshold, segments, upper=self._upper())
         # First π-visits (the transient counts for run and lex), explored only as far as asked.
         first = self.first = ForwardSearch(p, p.initial, stop=p.pi)
+        # the first search decides whether any run exists: its failing probes may call for the fair states
+        deciding: dict[str, Any] = {"on_failure": self._probe_failed} if self.fair is None else {}
 
         def fair_cycle_exists(g: Any, warm: Any) -> Any:
             # a fair cycle of segments ≤ τ that a run can reach (the fixpoint ran on valid states)
             w = fair_segment_states(g, s if warm is None else warm)
-            return w if reach.meet(w) != mgr.false else self._probe_failed()
+            return w if reach.meet(w) != mgr.false else None
 
         if self.cost == "suffix":
-            tau, _, w = search(fair_cycle_exists, lower=lower)
+            tau, _, w = search(fair_cycle_exists, lower=lower, **deciding)
             self._lap("threshold")
             table, (g,) = self._graphs(w, tau)
             prefix, suffix = self._suffix_witness(table, g, w)
@@ -201,15 +203,15 @@ class _Solver:
         elif self.cost == "run":
             def holds(g: Any, warm: Any) -> Any:
                 w = fair_segment_states(g, s if warm is None else warm[0])
-                return (w, hit) if (hit := first.meet(w)) != mgr.false else self._probe_failed()
+                return (w, hit) if (hit := first.meet(w)) != mgr.false else None
 
-            b, _, (w, hit) = search(holds, lower=lower)
+            b, _, (w, hit) = search(holds, lower=lower, **deciding)
             self._lap("threshold")
             table, (g,) = self._graphs(w, b)
             prefix, suffix = self._compose(table, [pick_state(p, hit & s)], b, g, w)
             want = (None, b)
         else:
-            tau, _, w_star = search(fair_cycle_exists, lower=lower)
+            tau, _, w_star = search(fair_cycle_exists, lower=lower, **deciding)
 
             def reaches(g: Any, warm: Any) -> Any:
                 rings = backward_rings(g, w_star, s)
@@ -234,7 +236,7 @@ class _Solver:
         return fair
 
     def _probe_failed(self) -> None:
-        """Count a failing probe of the pair table; after ``FAIR_AFTER_FAILURES`` compute the fair states.
+        """Count a failing probe of the first search; after ``FAIR_AFTER_FAILURES`` compute the fair states.
 
         Exact without them: a state on a segment between fair S-states is fair itself, so the
         region cuts only segments no fair cycle uses. They are what proves "no run" early, though
@@ -245,7 +247,6 @@ class _Solver:
         if self.fair is None and self.failed_probes >= FAIR_AFTER_FAILURES and self.table is not None:
             self._lap("threshold")
             self.table.restrict(self._fair_states())
-        return None
 
     def _upper(self) -> int:
         """Return a bound on the optimum: a minimum-cost segment visits each valid product state at most once."""

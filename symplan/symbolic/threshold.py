@@ -33,7 +33,8 @@ class IntegerGraphs(Protocol):
 Predicate = Callable[[Any, Any], Any]  # (a SegmentGraph or a BoundedGraph, a warm start) -> data or None
 
 
-def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple[int, SegmentGraph, Any]:
+def least_threshold(table: PairTable, holds: Predicate, lower: int = 0,
+                    on_failure: Callable[[], None] | None = None) -> tuple[int, SegmentGraph, Any]:
     """Return ``(τ, graph, data)`` for the least arrival cost τ ≥ ``lower`` where ``holds`` is not None.
 
     The table grows one cost layer at a time, and the largest known arrival cost is probed once
@@ -42,7 +43,8 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
     probes can cost much more than the other. Growing is what costs on unstructured systems (the
     layers' item sets grow with the cost, and doubling the bound overshot the optimum by up to
     2×, 10 of 16 s measured); probing is what costs on the testbed (few, small layers).
-    Raises ``Infeasible`` when the predicate fails even with every segment known.
+    Raises ``Infeasible`` when the predicate fails even with every segment known. ``on_failure``
+    (optional) is called after each failing probe, outside the probe's measured work.
     """
     counters = table.mgr.counters
     failed = -1  # index of the largest arrival cost known to fail
@@ -61,11 +63,13 @@ def least_threshold(table: PairTable, holds: Predicate, lower: int = 0) -> tuple
                 break
             failed, grown = i, 0
             last_probe = (counters.image_ops - before) * max(1, len(g.edges))
+            if on_failure is not None:
+                on_failure()
         elif table.complete:
             raise Infeasible()
         else:
             grown += table.settle_next()
-    hi, g_hi, data_hi = bisect_threshold(failed, *found, table.graph, holds, counters)
+    hi, g_hi, data_hi = bisect_threshold(failed, *found, table.graph, holds, counters, on_failure)
     table.observe()
     return table.costs[hi], g_hi, data_hi
 
@@ -95,8 +99,9 @@ def least_integer_threshold(segments: IntegerGraphs, holds: Predicate, lower: in
     return bisect_threshold(failed, tau, g, data, segments.graph, holds, counters)
 
 
-def bisect_threshold(failed: int, hi: int, g_hi: Any, data_hi: Any,
-            graph_at: Callable[[int], Any], holds: Predicate, counters: Any) -> tuple[int, Any, Any]:
+def bisect_threshold(failed: int, hi: int, g_hi: Any, data_hi: Any, graph_at: Callable[[int], Any],
+                     holds: Predicate, counters: Any,
+                     on_failure: Callable[[], None] | None = None) -> tuple[int, Any, Any]:
     """Narrow (failed, hi] to the least point where ``holds``, warm-starting each probe from ``hi``'s data."""
     while hi - failed > 1:
         mid = (hi + failed) // 2
@@ -105,6 +110,8 @@ def bisect_threshold(failed: int, hi: int, g_hi: Any, data_hi: Any,
         data = holds(g, data_hi)
         if data is None:
             failed = mid
+            if on_failure is not None:
+                on_failure()
         else:
             hi, g_hi, data_hi = mid, g, data
     return hi, g_hi, data_hi
