@@ -2,7 +2,7 @@
 
     fair       Fair  = Emerson–Lei over {F, S} inside the valid states; ``Infeasible`` at once
                when it is empty or the initial states reach none of it. The pair table computes
-               it only after 3 failing probes (``FAIR_AFTER_FAILURES``): its probes decide
+               it only after 2 failing probes (``FAIR_AFTER_FAILURES``): its probes decide
                fairness on the segment graph, and until then its region is every valid state
                (far lots, mission D 64²: 1,144 of 2,700 images saved)
     reach      on demand: one resumable forward search from the initial states answers each
@@ -50,7 +50,7 @@ __all__ = ["solve", "METHODS"]
 
 METHODS = ("pairs", "seg", "counter")
 #: failing probes of the pair table before the fair states are computed (``_Solver._probe_failed``)
-FAIR_AFTER_FAILURES = 3
+FAIR_AFTER_FAILURES = 2
 
 
 def solve(system: WeightedTS | SystemEncoding, automaton: Buchi, pi: Formula, cost: str = "suffix", *,
