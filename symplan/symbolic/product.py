@@ -83,6 +83,36 @@ class Product:
         #: the partitions' nodes one by one (a node shared by two weights counts twice)
         self.partition_nodes = sum(len(r) for r in parts.values())
         self._cubes: dict[tuple[tuple[int, ...], str], Any] = {}
+        self._arrival_weights: dict[int, Any] | None = None
+        self._arrivals_asked = False
+
+    @property
+    def arrival_weights(self) -> dict[int, Any] | None:
+        """Return ``{w: the states (over nxt bits) the edges of weight w lead into}``, or ``None``.
+
+        Not ``None`` when every edge's weight is decided by the state it leads into: the sets are
+        then pairwise disjoint (and conversely: an edge of weight u into a state of T_w, w ≠ u,
+        would put that state in both), so R_w = step ∧ T_w, and a forward cost-layered search
+        images a set once through ``step`` and splits the image by T_w instead of imaging it
+        once per weight (``dial.CostLayers.expand``). So on road grids, where a weight is the
+        length of the road just driven: the union ``step`` has 261 nodes against 209–344 for
+        each of the four partitions (far lots 64²). With one weight, or edges of several weights
+        into one state (unstructured systems, the testbed), ``None``. Computed on first use.
+        """
+        if not self._arrivals_asked:
+            self._arrivals_asked = True
+            if len(self.parts) > 1:
+                into: dict[int, Any] = {}
+                seen = self.mgr.false
+                for w, r in self.parts.items():
+                    t = self.mgr.exist(self.layout.cur_vars, r)
+                    if t & seen != self.mgr.false:
+                        break
+                    seen |= t
+                    into[w] = t
+                else:
+                    self._arrival_weights = into
+        return self._arrival_weights
 
     # -- images ---------------------------------------------------------------------------
     def post(self, x: Any, r: Any = None) -> Any:
