@@ -80,7 +80,8 @@ class CostLayers:
         Layer c + w holds nothing inside T_w but what an expansion at cost c put there, so while
         cost c is expanded for the first time (and layer c + w was given no raw items) the part
         is put in by one ``ite(T_w, image, layer)`` instead of a conjunction and a union. Far
-        lots 64²–256²: whole solves 1.15–1.25× faster than one image per weight (same runs).
+        lots 64²–256², missions A and D: whole solves 1.17–1.28× faster than one image per
+        weight (same runs).
         """
         mgr = self.mgr
         y = mgr.and_exists(items, self.product.step, self.product.layout.cur_vars)
