@@ -109,10 +109,12 @@ class ForwardSearch:
         mgr.counters.fixpoint_iterations += 1
         # As in ``until``: the states expanded so far reach nothing new but through the
         # frontier, so the smaller of the two is imaged.
-        ring = self.g.post(_smaller(self.frontier, self.reached & ~self.stop)) & ~self.reached
+        stops = self.stop != mgr.false  # no stop set (the reachable states): two conjunctions fewer
+        expanded = self.reached & ~self.stop if stops else self.reached
+        ring = self.g.post(_smaller(self.frontier, expanded)) & ~self.reached
         self.reached |= ring
         self.rings.append(ring)
-        self.frontier = ring & ~self.stop
+        self.frontier = ring & ~self.stop if stops else ring
 
     def grow_to(self, rings: int) -> Any:
         """Return the states reached within ``rings`` steps (fewer if the search completes first)."""
