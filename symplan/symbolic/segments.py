@@ -121,12 +121,13 @@ class PairTable:
             return 0
         self.layers[c] = new
         arrived = new & self.s
+        inner = new  # S-states are arrivals: a segment ends there (most layers reach none)
         if arrived != mgr.false:
             self.costs.append(c)
             self.arrivals.append(arrived)
             prev = self.cumulative[-1] if self.cumulative else mgr.false
             self.cumulative.append(prev | arrived)
-        inner = new & ~self.s  # S-states are arrivals: a segment ends there
+            inner = new & ~self.s
         if inner == mgr.false:
             return 0
         self.search.expand(inner, c)
