@@ -7,7 +7,8 @@
 row runs in a child process, first with ``DIR`` first on ``PYTHONPATH`` ("before"), then with this
 checkout ("after"), back to back. A row plans once with the symbolic engine and reports the CPU
 seconds of the whole solve, and the wall seconds and images of its ``fair`` phase (the Emerson–Lei
-fixpoint over {F, π}); the optimum must agree. Rows:
+fixpoint over {F, π}; the pair table computes it only after failing probes, so a row it plans
+without one shows none there); the optimum must agree. Rows:
 
 - ``team:KxN``: K robots at distinct corners of an N×N road grid, mission T (every robot gathers
   infinitely often, π = upload by any robot), cost C, the team's unit-step encoding;
