@@ -159,7 +159,7 @@ def grid_repeats(spec: GridSpec) -> bool:
 
 def _lengths_irregular(spec: GridSpec) -> bool:
     """Whether the road lengths of ``spec`` do not repeat within its longer side."""
-    return spec.length_period is None or spec.length_period >= max(spec.n, spec.m)
+    return not spec.lengths_repeat
 
 
 def _why_not_repeating(spec: GridSpec) -> str:

@@ -21,7 +21,21 @@ order. ``heading_on_top=True`` asks for the heading above the coordinates instea
 irregular (24k against 380k nodes per weight on 4096×4096, aperiodic lengths), but the engine's sets
 are not, and whole solves are slower with the heading on top — CPU seconds, top against default:
 mission D 512×512 1.8 s / 0.56 s, 1024×1024 5.1 s / 1.2 s; mission A aperiodic 128×128 3.5 s /
-1.1 s, 256×256 9.2 s / 6.3 s (largest sets 1.6–1.8× larger on top). So the default is the plain interleaving.
+1.1 s, 256×256 9.2 s / 6.3 s (largest sets 1.6–1.8× larger on top). So the heading stays at the bottom.
+
+**Where the coordinates sit.** Where the road lengths repeat (every 8 blocks by default), x and
+y are interleaved: the relation and the engine's sets are a few hundred nodes at any size, and
+interleaving helps them 13–24×. Where every road's length is drawn on its own and the grid has
+at least ``BLOCKED_FROM`` intersections on its longer side, all of x's bits go above all of y's
+(``bit_order``; the heading still last). The length tables ``row_lengths[y] = w`` and
+``col_lengths[x] = w`` are then irregular functions of every bit of one coordinate, and a set
+or relation that joins both — the relation per weight, the states a given cost away from a lot
+— is a product of the two: interleaved, its nodes multiply (a subfunction per pair of partial
+x and y), blocked, they add (x's decisions, then y's). Measured on aperiodic grids
+(benchmarks/README.md, "Aperiodic grids: the coordinates' order"): the relation 54k → 7.6k
+nodes at 512² (mission D); whole solves, with the counter procedure's glance, 2.1–2.7× faster
+in blocks at 128², 6–7× at 512², 4–16× at 1024², 8–30× at 2048² (CPU seconds, same runs,
+missions A, B, D, F); at 64² a tie, at 32² the pair table's small relation decides either way.
 """
 
 from __future__ import annotations
@@ -34,10 +48,13 @@ from .encoding import SystemEncoding
 from .bitvec import Vec, bits_for, from_sorted_keys
 from .layout import Field, Layout
 
-__all__ = ["GridEncoding", "grid_encoding", "FEW_LOTS"]
+__all__ = ["GridEncoding", "grid_encoding", "FEW_LOTS", "BLOCKED_FROM"]
 
 #: Lots in the whole grid up to which the segment sources go below every other bit (``source_placement``).
 FEW_LOTS = 4
+#: Intersections on the longer side from which a grid whose road lengths do not repeat puts all
+#: of x's bits above all of y's (module docstring, "Where the coordinates sit")
+BLOCKED_FROM = 128
 
 
 class GridEncoding(SystemEncoding):
@@ -58,13 +75,28 @@ class GridEncoding(SystemEncoding):
         return self.spec.num_states
 
     @property
+    def blocked(self) -> bool:
+        """Whether x's bits all sit above y's (module docstring, "Where the coordinates sit")."""
+        spec = self.spec
+        return not self.heading_on_top and not spec.lengths_repeat and max(spec.n, spec.m) >= BLOCKED_FROM
+
+    @property
+    def coordinates_order(self) -> str:
+        """``"blocked"`` or ``"interleaved"``: how x's and y's bits sit (``stats["coordinates"]``)."""
+        return "blocked" if self.blocked else "interleaved"
+
+    @property
     def bit_order(self) -> tuple[tuple[str, int], ...] | None:
+        bx, by = self._fields[1].width, self._fields[2].width
+        heading = [("h", 1), ("h", 0)]
+        if self.blocked:
+            return (*[("x", level) for level in reversed(range(bx))],
+                    *[("y", level) for level in reversed(range(by))], *heading)
         if not self.heading_on_top:
             return None
-        bx, by = self._fields[1].width, self._fields[2].width
         coords = [(f, level) for level in reversed(range(max(bx, by)))
                   for f, width in (("x", bx), ("y", by)) if level < width]
-        return (("h", 1), ("h", 0), *coords)
+        return (*heading, *coords)
 
     @property
     def source_placement(self) -> str:

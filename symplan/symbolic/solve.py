@@ -300,6 +300,7 @@ class _Solver:
             "method_rule": self.method_rule,
             "numbering": getattr(enc, "numbering", None),  # an ExplicitEncoding's state codes
             "sources": lay.sources,
+            "coordinates": getattr(enc, "coordinates_order", None),  # a road grid's x and y bits
             "bounded_searches": self.segments.searches if self.method == "seg" else 0,
             "relation_nodes": self.p.relation_nodes,
             "step_nodes": self.p.step_nodes,

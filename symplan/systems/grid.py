@@ -97,6 +97,11 @@ class GridSpec:
         """``(x, y, h)`` of the initial state."""
         return self.start
 
+    @property
+    def lengths_repeat(self) -> bool:
+        """Whether the road lengths repeat within the grid's longer side (a period shorter than it)."""
+        return self.length_period is not None and self.length_period < max(self.n, self.m)
+
     def with_start(self, x: int, y: int, h: int) -> GridSpec:
         """Return the same grid with its initial state at ``(x, y)``, arrived heading ``h``."""
         for v, top, what in ((x, self.n, "x"), (y, self.m, "y"), (h, 4, "heading")):

@@ -64,3 +64,33 @@ def test_grids_with_more_than_a_few_lots_keep_the_sources_interleaved():
     spec = grid_spec(16, seed=0)
     repeated = grid_encoding(replace(spec, period=8, pattern=((0, 0, 3, "gather"), (7, 7, 0, "upload"))))
     assert repeated.lot_count == 8 and repeated.source_placement == "interleaved"
+
+
+@pytest.mark.parametrize("name", ["A", "D"])
+@pytest.mark.parametrize("n, seed", [(6, 3), (9, 4), (12, 5)])
+@pytest.mark.parametrize("method", ["pairs", "counter"])
+def test_blocked_coordinates_plan_like_the_explicit_grid(monkeypatch, name, n, seed, method):
+    # irregular road lengths with x's bits above y's (from BLOCKED_FROM, lowered here to these sizes)
+    import symplan.symbolic.grid_encoding as ge
+
+    monkeypatch.setattr(ge, "BLOCKED_FROM", 1)
+    m = mission(name)
+    spec = grid_spec(n, seed=seed, length_period=None)
+    assert ge.grid_encoding(spec).blocked
+    explicit = explicit_system(spec)
+    automaton = translate(specification(m.formula, m.pi))
+    for mode in ("suffix", "run", "lex"):
+        got = solve(ge.grid_encoding(spec), automaton, m.pi, mode, method=method, count_reachable=True)
+        ref = explicit_solve(explicit, automaton, m.pi, mode)
+        assert KEY[mode](got) == KEY[mode](ref), (name, n, seed, mode)
+        assert got.reachable_states == ref.reachable_states and got.stats["coordinates"] == "blocked"
+        assert not check(explicit, m.formula, m.pi, got)
+
+
+@pytest.mark.parametrize("side, length_period, blocked", [
+    (128, None, True), (300, 512, True), (256, 8, False), (64, None, False), (4096, 64, False)])
+def test_only_large_grids_whose_lengths_do_not_repeat_put_the_coordinates_in_blocks(side, length_period, blocked):
+    spec = grid_spec(side, seed=0, length_period=length_period)
+    assert grid_encoding(spec).blocked == blocked
+    assert (grid_encoding(spec).bit_order is not None) == blocked
+    assert grid_encoding(spec, heading_on_top=True).bit_order[:2] == (("h", 1), ("h", 0))

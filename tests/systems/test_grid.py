@@ -135,23 +135,29 @@ def _decode(layout, encoding, u, copies):
     return out
 
 
-@pytest.mark.parametrize("heading_on_top", [True, False])
+@pytest.mark.parametrize("order", ["interleaved", "heading on top", "blocked"])
 @pytest.mark.parametrize("n,m,seed,density,length_period", [
     (2, 2, 0, "0.25", 8), (3, 2, 1, "0.25", 2), (5, 3, 2, "0.5", None), (4, 7, 3, "0.1", 1),
     (8, 8, 4, "0.25", None), (9, 6, 5, "1", 4), (11, 13, 6, "0.3", None)])
 def test_structured_encoding_has_the_explicit_states_edges_weights_and_labels(n, m, seed, density, length_period,
-                                                                             heading_on_top):
+                                                                             order, monkeypatch):
     import dd.cudd
 
-    from symplan.symbolic.grid_encoding import grid_encoding
+    import symplan.symbolic.grid_encoding as ge
     from symplan.symbolic.layout import Layout
 
+    if order == "blocked":  # x's bits above y's wherever the lengths do not repeat, at any size
+        monkeypatch.setattr(ge, "BLOCKED_FROM", 1)
     spec = grid_spec(n, m, seed=seed, density=density, length_period=length_period)
     ts = explicit_system(spec)
-    enc = grid_encoding(spec, heading_on_top=heading_on_top)
+    enc = ge.grid_encoding(spec, heading_on_top=order == "heading on top")
     layout = Layout(dd.cudd.BDD(), enc.fields, 0, bit_order=enc.bit_order)
-    if heading_on_top:
+    if order == "heading on top":
         assert layout.order[:4] == ("h1", "h1'", "h1^", "h0")
+    assert enc.blocked == (order == "blocked" and not spec.lengths_repeat)
+    if enc.blocked:  # every x bit (and its copies) above every y bit, the heading last
+        names = [v for v in layout.order if v[0] in "xyh"]
+        assert names == sorted(names, key=lambda v: "xyh".index(v[0]))
     valid = enc.valid(layout)
     valid_nxt = layout.bdd.let(layout.cur_to_nxt, valid)
     assert _decode(layout, enc, valid, ("cur",)) == set(range(ts.num_states))
