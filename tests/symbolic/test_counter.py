@@ -151,6 +151,9 @@ def test_the_default_rule_picks_by_the_relations_regularity():
     grid_automaton = translate(specification(m.formula, m.pi))
     assert solve(grid_encoding(periodic), grid_automaton, m.pi).stats["method"] == "pairs"
     assert solve(grid_encoding(aperiodic), grid_automaton, m.pi).stats["method"] == "counter"
+    # with the coordinates in blocks the relation is 4-7x smaller, still well above periodic grids'
+    blocked = grid_encoding(grid_spec(256, seed=0, length_period=None))
+    assert blocked.blocked and solve(blocked, grid_automaton, m.pi).stats["method"] == "counter"
     ts = _irregular_system(7, 200, range(1, 6))
     got = solve(ts, automaton, UPLOAD)
     assert (got.stats["method"], got.stats["method_rule"]) == ("counter", "rule")
@@ -171,3 +174,59 @@ def test_the_rule_hands_a_large_optimum_over_to_the_pair_table(mode):
     # asked for by name, the counter searches on to the same optimum
     assert KEY[mode](solve(ts, automaton, UPLOAD, mode, method="counter")) == KEY[mode](ref)
     check_lasso(ts, automaton, UPLOAD, got)
+
+
+@pytest.mark.parametrize("glance", [0, 1, 11, 10_000])
+@pytest.mark.parametrize("block", range(2))
+def test_the_glance_budget_changes_no_answer(monkeypatch, glance, block):
+    # the glance at every fair state is cut off after GLANCE_IMAGES images; whatever the cut, a
+    # cut-off glance only sends the probe on to the larger balls and the whole graph
+    import symplan.symbolic.counter as counter
+
+    monkeypatch.setattr(counter, "GLANCE_IMAGES", glance)
+    checked = 0
+    for seed in range(3000 + 25 * block, 3025 + 25 * block):
+        rng = random.Random(seed)
+        ts, automaton, pi = random_system(rng, max_out=4), random_buchi(rng), rng.choice(PIS)
+        for mode in MODES:
+            ref = _or_none(explicit_solve, ts, automaton, pi, mode)
+            got = _or_none(solve, ts, automaton, pi, mode, method="counter")
+            assert (got is None) == (ref is None), (seed, mode)
+            if got is not None:
+                assert KEY[mode](got) == KEY[mode](ref), (seed, mode)
+                check_lasso(ts, automaton, pi, got)
+                checked += 1
+    assert checked > 10
+
+
+@pytest.mark.parametrize("glance", [0, 10_000])
+@pytest.mark.parametrize("mode", MODES)
+def test_the_optimum_beyond_every_ball_is_found_whatever_the_glance(monkeypatch, glance, mode):
+    # as above: the cycle of cost 2 lies past every ball, a worse one of cost 6 inside them; with
+    # no glance the whole graph is asked at the end, with an unlimited one the glance finds it
+    import symplan.symbolic.counter as counter
+
+    monkeypatch.setattr(counter, "GLANCE_IMAGES", glance)
+    far = RADII[-1] + 20
+    states, edges = chain(far)
+    states |= {"n": ("upload",), "m": (), "f": ("upload",), "g": ()}
+    edges += [("c0", "n", 1), ("n", "m", 3), ("m", "n", 3), (f"c{far - 1}", "f", 1), ("f", "g", 1),
+              ("g", "f", 1)]
+    ts = system(states, edges, "c0")
+    automaton = gf_all("upload")
+    got = solve(ts, automaton, UPLOAD, mode, method="counter")
+    assert (got.cost, got.cost_run) == (2, 2)
+    check_lasso(ts, automaton, UPLOAD, got)
+
+
+def test_refuting_glances_spare_the_walk_down_on_an_aperiodic_grid():
+    # below the optimum every glance ends (a shallow counter graph), so the first threshold that
+    # holds in a ball is the optimum: one probe per threshold up to it, none below it again
+    m = mission("D")
+    spec = grid_spec(16, seed=5, length_period=None)
+    automaton = translate(specification(m.formula, m.pi))
+    got = solve(grid_encoding(spec), automaton, m.pi, "suffix", method="counter")
+    ref = explicit_solve(explicit_system(spec), automaton, m.pi, "suffix")
+    assert got.cost == ref.cost
+    least = min(w for w in (*spec.row_lengths, *spec.col_lengths))
+    assert got.stats["probes"] == got.cost - least + 1
