@@ -15,9 +15,9 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
    engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one as fast or
-   faster from 64² on (four runs at 64² and 128²: 0.7–1.6×; three runs: 1.4–3.0× at 256²,
-   2.5–5.9× at 512²; missions A, B, D, F); far lots, the crossover between 64² and 128² (115,000
-   and 197,000 product states: the constant's comment);
+   faster from 64² on (1.1–1.5× at 64², 1.5–1.9× at 128², 3.1–5.4× at 256², 8.7–16× at 512²;
+   missions A, B, D, F, with the coordinates in blocks from 128²); far lots, the crossover
+   between 64² and 128² (115,000 and 197,000 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
@@ -75,9 +75,8 @@ STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
 #: (rule 2): 32² (4,096 states), where the explicit engine (the grid's build included) was 1.4–1.8×
 #: faster (missions A, B, D, F; 0.01–0.06 s against 0.02–0.09 s). From 64² (16,384 states) the
-#: symbolic engine was as fast or faster in four runs (0.7–1.6× at 64² and 128²; the one 0.7 was
-#: 0.55 s against 0.38 s on mission D at 128², 0.90–0.97 in the others), and 1.4–5.9× faster at
-#: 256²–512², since its counter's bits sit on top of the order.
+#: symbolic engine was as fast or faster (1.1–1.5× at 64², 1.5–1.9× at 128²), and 3.1–16× faster
+#: at 256²–512², its coordinates in blocks there (``GridEncoding.blocked``).
 GRID_EXPLICIT_STATES = 4_096
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
 #: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. First solves,

@@ -41,7 +41,7 @@ lengths, whose coordinates sit in blocks: a ring of the search around the start 
 than the global refuting fixpoint, 0.3 s of rings to reach 256 steps against 0.02 s at 512²);
 with the coordinates interleaved the balls are small and a cut-off glance costs up to
 ``GLANCE_IMAGES`` images of the whole graph (the numbers in benchmarks/README.md, "Aperiodic
-grids: the coordinates' order").
+grids: the coordinates' order and the glance").
 
 The witness comes from the counter graph itself (``lasso_in``): a fewest-step path from a start
 to the nearest F-state of W(τ), then back to it inside W(τ) — onion rings, no segment expansion.

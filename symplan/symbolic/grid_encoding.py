@@ -32,10 +32,11 @@ at least ``BLOCKED_FROM`` intersections on its longer side, all of x's bits go a
 or relation that joins both — the relation per weight, the states a given cost away from a lot
 — is a product of the two: interleaved, its nodes multiply (a subfunction per pair of partial
 x and y), blocked, they add (x's decisions, then y's). Measured on aperiodic grids
-(benchmarks/README.md, "Aperiodic grids: the coordinates' order"): the relation 54k → 7.6k
-nodes at 512² (mission D); whole solves, with the counter procedure's glance, 2.1–2.7× faster
-in blocks at 128², 6–7× at 512², 4–16× at 1024², 8–30× at 2048² (CPU seconds, same runs,
-missions A, B, D, F); at 64² a tie, at 32² the pair table's small relation decides either way.
+(benchmarks/README.md, "Aperiodic grids: the coordinates' order and the glance"): the relation
+54k → 7.6k nodes at 512² (mission D); whole solves, with the counter procedure's glance, in
+blocks against interleaved without it: 1.4–2.5× faster at 128², 1.3–4.2× at 256², 2.2–9× at
+512², 4.4–15× at 1024², 7–46× at 2048² (CPU seconds, same runs, missions A, B, D, F; A gains
+least); at 64² a tie (0.8–2.3×, cells of 0.04–0.18 s).
 """
 
 from __future__ import annotations
