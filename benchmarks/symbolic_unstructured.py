@@ -42,12 +42,16 @@ def random_system(n: int, seed: int, out: int, max_weight: int, density: float, 
     order, as a JSON file written without care would list it.
     """
     rng = random.Random(seed)
-    labels = tuple(frozenset(p for p in PROPS if rng.random() < density) for _ in range(n))
-    edges = {}
+    # Objects shared where the draws allow (a label set per distinct set, one Fraction per weight,
+    # the permutation's own ints, no pair dict for the uniform family, whose draws are distinct per
+    # state): the same system as drawn one object per edge, in a quarter of the memory (10⁶ states:
+    # ~1.4 GB before), so that 4·10⁶ states stay a few GB.
+    distinct: dict[frozenset[str], frozenset[str]] = {}
+    labels = [distinct.setdefault(s, s) for s in
+              (frozenset(p for p in PROPS if rng.random() < density) for _ in range(n))]
+    weight = {k: Fraction(k) for k in range(1, max_weight + 1)}
     if family == "uniform":
-        for u in range(n):
-            for v in rng.sample(range(n), out):
-                edges[u, v] = Fraction(rng.randint(1, max_weight))
+        pairs = [(u, v, weight[rng.randint(1, max_weight)]) for u in range(n) for v in rng.sample(range(n), out)]
     elif family == "geometric":
         import numpy as np
         from scipy.spatial import cKDTree
@@ -55,16 +59,21 @@ def random_system(n: int, seed: int, out: int, max_weight: int, density: float, 
         pts = np.array([(rng.random(), rng.random()) for _ in range(n)])
         dist, nbr = cKDTree(pts).query(pts, k=out + 1)
         unit = float(np.mean(dist[:, 1:])) / 2
+        edges = {}
         for u in range(n):
             for d, v in zip(dist[u, 1:], nbr[u, 1:]):
-                w = Fraction(min(max_weight, max(1, round(float(d) / unit))))
+                w = weight[min(max_weight, max(1, round(float(d) / unit)))]
                 edges[u, int(v)] = edges[int(v), u] = w
+        pairs = [(u, v, w) for (u, v), w in edges.items()]
+        del edges
     else:
         raise ValueError(f"unknown family {family!r}")
     perm = list(range(n))
     rng.shuffle(perm)
-    return WeightedTS(tuple(f"s{i}" for i in range(n)), perm[0], tuple(labels[i] for i in range(n)),
-                      tuple(sorted((perm[u], perm[v], w) for (u, v), w in edges.items())))
+    moved = [(perm[u], perm[v], w) for u, v, w in pairs]
+    del pairs
+    moved.sort(key=lambda e: (e[0], e[1]))  # the pairs are distinct: the weight never decides
+    return WeightedTS(tuple(f"s{i}" for i in range(n)), perm[0], tuple(labels[i] for i in range(n)), tuple(moved))
 
 
 def best_of(repeat: int, fn):
