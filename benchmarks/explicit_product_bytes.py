@@ -9,8 +9,9 @@
 its estimated peak — bytes per product state × |Q| × |B| (known before any planning, an upper
 bound on the reachable part) plus the system's arrays — fits the memory available
 (``symplan.engine_choice.explicit_estimate``). This script measures the bytes per product state
-that estimate uses: each row (family:size:mission) runs in its own process, builds the system
-(``uniform``/``geometric``: the random systems of ``auto_unstructured.py``, testbed missions;
+that estimate uses: each row (family:size:mission[:successors]) runs in its own process, builds
+the system (``uniform``/``geometric``: the random systems of ``auto_unstructured.py``, 3
+successors per state unless the row says more, testbed missions;
 ``grid``: a road grid built state by state as a ``WeightedTS``, as a system file of it would
 load, lots density 1/4, the grid missions; ``grid-ts``: the same grid built by numpy,
 ``symplan.systems.grid_ts``, for sizes whose state-by-state build would not fit), converts it
@@ -42,7 +43,7 @@ def peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kilobytes on Linux
 
 
-def instance(family: str, n: int, mission: str) -> tuple[object, object, object]:
+def instance(family: str, n: int, mission: str, out: int = 3) -> tuple[object, object, object]:
     """Return (system, automaton, π) of a row."""
     from symplan.ltl.translate import translate
 
@@ -62,15 +63,15 @@ def instance(family: str, n: int, mission: str) -> tuple[object, object, object]
 
     cases = tomllib.loads((ROOT / "encodings" / "missions.toml").read_text())["cases"]
     case = next(c for c in cases if c["case"] == mission)
-    return random_system(n, 1 + n, 3, 5, 0.1, family), translate(parse(case["formula"])), parse("u1 | u2")
+    return random_system(n, 1 + n, out, 5, 0.1, family), translate(parse(case["formula"])), parse("u1 | u2")
 
 
 def child(row: str, engine: str) -> dict[str, object]:
     import importlib
 
     solve = importlib.import_module(f"symplan.{engine}").solve
-    family, size, mission = row.split(":")
-    system, automaton, pi = instance(family, int(size), mission)
+    family, size, mission, *out = row.split(":")
+    system, automaton, pi = instance(family, int(size), mission, *map(int, out))
     _ = system.arrays, system.integer_weights  # type: ignore[attr-defined]  # the caller's share
     before = peak_mb()
     cpu = time.process_time()
@@ -90,7 +91,7 @@ def child(row: str, engine: str) -> dict[str, object]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rows", default=DEFAULT_ROWS, help="family:size:mission, comma-separated")
+    ap.add_argument("--rows", default=DEFAULT_ROWS, help="family:size:mission[:successors], comma-separated")
     ap.add_argument("--engine", default="explicit", choices=("explicit", "symbolic"))
     ap.add_argument("--timeout", type=float, default=None, help="seconds per row, the system's build included")
     ap.add_argument("--memory-mb", type=int, default=7168, help="address-space limit per row (MB)")
