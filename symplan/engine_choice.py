@@ -20,13 +20,24 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    and 197,000 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
-4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit, unless its
-   product (states × Büchi states, an upper bound on the reachable part) exceeds
-   ``EXPLICIT_PRODUCT_LIMIT``; then symbolic. On explicit systems the explicit engine was the
-   faster one on every family measured — uniform random graphs (13–60×), geometric road maps
-   (5–12×), road grids written as JSON (falling with size: 8.8× at 32², 5.9× at 64², 4.7× at
-   128², 2.6× at 256², mission D; 7.9× at 512², mission A) — so the symbolic engine is chosen
-   only where the explicit product would not fit in memory;
+4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit whenever its
+   product is predicted to fit in the memory available, else symbolic. On explicit systems the
+   explicit engine was the faster one on every family measured — uniform random graphs
+   (13–60×), geometric road maps (5–12×), road grids written as JSON (falling with size: 8.8× at
+   32², 5.9× at 64², 4.7× at 128², 2.6× at 256², mission D; 7.9× at 512², mission A) — and
+   beyond any fixed product it still finishes where the symbolic engine does not: 2·10⁶ uniform
+   states × 12 Büchi states (24 M product states) in 59 s, the 1024² grid as an explicit system
+   × 7 (29 M) in 31 s, while the symbolic engine was stopped at 300 s on both (at 10⁶ uniform
+   states, mission A, at 900 s). So memory alone decides: ``explicit_estimate`` is the engine's
+   peak growth predicted from sizes known before planning — ``EXPLICIT_BYTES_PER_PRODUCT_STATE``
+   × |Q|·|B| plus ``EXPLICIT_BYTES_PER_SLOT`` × |E|·|B| (the product's edges grow with the
+   system's out-degree) plus the system's arrays if not yet built — and it is weighed against
+   ``symplan.memory.available_memory()`` (the machine's available memory, capped by an
+   address-space limit; ``ASSUMED_AVAILABLE`` where neither can be read). An estimate up to
+   ``SURELY_FITS`` goes to the explicit engine without reading the machine's memory, unless the
+   process has an address-space limit (``ulimit -v``), which may be far smaller (so a small
+   plan's reason does not change from run to run); the symbolic engine is chosen only when the
+   estimate exceeds what is available, and the reason says both figures;
 5. except that a small system (explicit, or a grid of rule 2; product ≤ ``STARTUP_PRODUCT``)
    goes to the symbolic engine while the explicit one is not yet imported: importing it costs ~0.4 s CPU more
    (scipy.sparse; 0.52 s against 0.13 s for the symbolic engine, whole ``python -c "import …"``),
@@ -54,21 +65,34 @@ if TYPE_CHECKING:
     from .systems.grid import GridSpec
     from .systems.ts import WeightedTS
 
-__all__ = ["Choice", "choose", "solve", "EXPLICIT_PRODUCT_LIMIT", "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES",
-           "FAR_LOTS_PRODUCT_LIMIT", "GRID_PRODUCT_LIMIT", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
+__all__ = ["Choice", "choose", "solve", "explicit_estimate", "EXPLICIT_BYTES_PER_PRODUCT_STATE",
+           "EXPLICIT_BYTES_PER_SLOT", "SYSTEM_ARRAY_BYTES_PER_EDGE", "SURELY_FITS", "ASSUMED_AVAILABLE",
+           "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES", "FAR_LOTS_PRODUCT_LIMIT", "GRID_PRODUCT_LIMIT",
+           "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
 
 AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.
 ENGINE_CHOICES = (AUTO, "symbolic", "explicit")
-#: Product states (system states × Büchi states) beyond which ``auto`` leaves the explicit engine.
-#: Its peak memory on system files, re-measured (``benchmarks/explicit_product_bytes.py``), is
-#: 20–85 bytes per product state: uniform random graphs of 10⁵ states 20–50, the road grid 256²
-#: as an explicit system 62–67 (missions A, D), 512² 82 (mission A) — 460–850 before the int32
-#: product and the lean fixpoint searches — so at most ~1.4 GB at this size, the most a plan
-#: should take on a shared machine. Past the old limit (2 M) it was still the faster engine: the
-#: 512² grid as an explicit system, mission A (3.1 M product states), 4.3 s CPU and 257 MB
-#: against 33.8 s and 380 MB symbolic.
-EXPLICIT_PRODUCT_LIMIT = 16_000_000
+#: The explicit engine's peak growth during a solve, in bytes, is predicted as this much per
+#: product state (|Q| × |B|) plus ``EXPLICIT_BYTES_PER_SLOT`` per product *slot* (a system edge ×
+#: a Büchi state, |E| × |B|: what the product's edges grow with). Fitted above the peaks measured
+#: (``benchmarks/explicit_product_bytes.py``; benchmarks/README.md, "Explicit systems beyond a
+#: fixed product"): per product state, uniform graphs with 3 successors 61–64 (10⁵ and 2·10⁶
+#: states, mission D), 6 successors 88, 12 successors 158 (D) and 261 (A), 24 successors 372
+#: (3·10⁴ states); the 1024² grid as an explicit system 54 (mission D, 29 M product states).
+#: 30 + 20 × the mean out-degree covers each of them: 90 at 3 successors, 270 at 12, 510 at 24.
+EXPLICIT_BYTES_PER_PRODUCT_STATE = 30
+EXPLICIT_BYTES_PER_SLOT = 20
+#: Bytes per edge of the arrays a ``WeightedTS`` builds for the explicit engine on first use
+#: (``arrays``: int64 sources, targets and weights; ``integer_weights``): 32, measured by tracemalloc.
+SYSTEM_ARRAY_BYTES_PER_EDGE = 32
+#: Estimates up to this go to the explicit engine without reading the machine's memory: the
+#: symbolic engine's own working memory is of this order on such products (380 MB on the 512² grid,
+#: 3.1 M product states), so a machine short of it is short for either engine; and the reason of a
+#: small plan then stays the same from run to run.
+SURELY_FITS = 512 * 2**20
+#: The memory assumed available where it cannot be read (no ``/proc/meminfo``, no ``os.sysconf``).
+ASSUMED_AVAILABLE = 2 * 2**30
 #: Product states up to which the explicit engine's import (~0.4 s CPU more than the symbolic
 #: engine's) outweighs its faster solve (rule 5).
 STARTUP_PRODUCT = 10_000
@@ -102,10 +126,14 @@ class Choice:
     reason: str
 
 
-def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | None = None) -> Choice:
+def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | None = None, *,
+           available: int | None = None) -> Choice:
     """Return the engine the rule (module docstring) picks for ``system`` × an automaton of ``buchi_states``.
 
-    ``loaded`` names the engines already imported (default: as this process has them).
+    ``loaded`` names the engines already imported (default: as this process has them);
+    ``available`` is the memory in bytes an explicit product may take (default: read by
+    ``symplan.memory.available_memory`` when the estimate exceeds ``SURELY_FITS`` or the process
+    has an address-space limit).
     """
     if cost == "average":
         return Choice("explicit", "cost average: explicit engine only")
@@ -131,12 +159,41 @@ def choose(system: Any, buchi_states: int, cost: str, loaded: Collection[str] | 
         return Choice("explicit", f"{grid}, {product:,} product states <= {most:,}: "
                                   "explicit system built from the grid")
     product = system.num_states * buchi_states
-    if product > EXPLICIT_PRODUCT_LIMIT:
-        return Choice("symbolic", f"explicit system, {product:,} product states > {EXPLICIT_PRODUCT_LIMIT:,}")
     if product <= STARTUP_PRODUCT and "explicit" not in loaded:
         return Choice("symbolic", f"small explicit system, {product:,} product states <= {STARTUP_PRODUCT:,}: "
                                   "the symbolic engine starts faster")
-    return Choice("explicit", f"explicit system, {product:,} product states <= {EXPLICIT_PRODUCT_LIMIT:,}")
+    need = explicit_estimate(system, buchi_states)
+    what = f"explicit system, {product:,} product states, est. {_size(need)}"
+    from .memory import address_space_limit, available_memory
+
+    if available is None and need <= SURELY_FITS and address_space_limit() is None:
+        return Choice("explicit", what)
+    if available is None:
+        read = available_memory()
+        available, where = (ASSUMED_AVAILABLE, " assumed") if read is None else (read, "")
+    else:
+        where = ""
+    if need <= available:
+        return Choice("explicit", f"{what} of {_size(available)}{where} available")
+    return Choice("symbolic", f"{what} > {_size(available)}{where} available: the explicit product would not fit")
+
+
+def explicit_estimate(system: WeightedTS, buchi_states: int) -> int:
+    """Predict the explicit engine's peak memory growth (bytes) planning ``system`` × ``buchi_states`` states.
+
+    From sizes alone (rule 4): the product's states and slots (system edges × Büchi states) by
+    their measured bytes, plus the system's arrays unless it holds them already.
+    """
+    edges = system.num_edges
+    need = buchi_states * (EXPLICIT_BYTES_PER_PRODUCT_STATE * system.num_states + EXPLICIT_BYTES_PER_SLOT * edges)
+    if "arrays" not in vars(system):  # WeightedTS.arrays is a cached_property: built on the engine's first use
+        need += SYSTEM_ARRAY_BYTES_PER_EDGE * edges
+    return need
+
+
+def _size(n: int) -> str:
+    """Bytes as the reasons print them: "2.4 GB", "310 MB" (powers of ten)."""
+    return f"{n / 1e9:.1f} GB" if n >= 1e9 else f"{max(1, round(n / 1e6))} MB"
 
 
 def _grid_spec(system: Any) -> GridSpec | None:

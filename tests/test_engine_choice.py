@@ -8,8 +8,10 @@ from dataclasses import replace
 import pytest
 
 import symplan
-from symplan.engine_choice import (EXPLICIT_PRODUCT_LIMIT, FAR_LOTS_PRODUCT_LIMIT, GRID_EXPLICIT_STATES,
-                                   GRID_PRODUCT_LIMIT, STARTUP_PRODUCT, choose, explicit_form, solve as auto_solve)
+from symplan.engine_choice import (ASSUMED_AVAILABLE, EXPLICIT_BYTES_PER_PRODUCT_STATE, EXPLICIT_BYTES_PER_SLOT,
+                                   FAR_LOTS_PRODUCT_LIMIT, GRID_EXPLICIT_STATES, GRID_PRODUCT_LIMIT, STARTUP_PRODUCT,
+                                   SURELY_FITS, SYSTEM_ARRAY_BYTES_PER_EDGE, choose, explicit_estimate, explicit_form,
+                                   solve as auto_solve)
 from symplan.errors import ModelError
 from symplan.explicit import solve as explicit_solve
 from symplan.ltl.parse import parse
@@ -47,16 +49,22 @@ def test_a_grid_encoding_goes_to_the_symbolic_engine_and_its_explicit_form_to_th
     assert (lasso.cost, lasso.cost_run) == (ref.cost, ref.cost_run)
 
 
-def test_a_uniform_random_graph_goes_to_the_explicit_engine_until_its_product_is_too_large():
+def test_a_uniform_random_graph_goes_to_the_explicit_engine_while_its_product_fits_in_memory():
     ts = uniform_graph(5000)
     both = ("explicit", "symbolic")
     assert choose(ts, 7, "suffix", loaded=both).engine == "explicit"
     assert choose(ts, 7, "lex", loaded=()).engine == "explicit"  # 35,000 product states: start-up is no matter
-    over = EXPLICIT_PRODUCT_LIMIT // ts.num_states + 1  # Büchi states that push the product past the limit
-    big = choose(ts, over, "suffix", loaded=both)
-    assert big.engine == "symbolic" and f"{ts.num_states * over:,} product states" in big.reason
-    assert choose(ts, over - 1, "suffix", loaded=both).engine == "explicit"
-    assert choose(ts, over, "average", loaded=()).engine == "explicit"  # average has only the explicit engine
+    need = explicit_estimate(ts, 7)
+    fits = choose(ts, 7, "suffix", loaded=both, available=need)
+    assert fits.engine == "explicit"
+    assert fits.reason == f"explicit system, 35,000 product states, est. {round(need / 1e6)} MB of {round(need / 1e6)} MB available"
+    short = choose(ts, 7, "suffix", loaded=both, available=need - 1)
+    assert short.engine == "symbolic" and "35,000 product states" in short.reason
+    assert "available: the explicit product would not fit" in short.reason
+    # no fixed product limit: past the former one (16 M product states) explicit while the estimate fits
+    beyond = choose(ts, 3201, "suffix", loaded=both, available=explicit_estimate(ts, 3201))
+    assert beyond.engine == "explicit" and "16,005,000 product states" in beyond.reason
+    assert choose(ts, 7, "average", loaded=(), available=0).engine == "explicit"  # average has only the explicit engine
     # a small one: the engine that is already loaded, or the one that starts faster
     small = uniform_graph(500)
     assert choose(small, 7, "suffix", loaded=()).engine == "symbolic"
@@ -67,6 +75,77 @@ def test_a_uniform_random_graph_goes_to_the_explicit_engine_until_its_product_is
     assert result.engine_choice and result.verified
     assert result.cost_run == symplan.plan(small, "GF u", "u", cost="run", engine="symbolic").cost_run
     assert result.cost_run == symplan.plan(small, "GF u", "u", cost="run", engine="explicit").cost_run
+
+
+def test_the_memory_estimate_counts_product_states_slots_and_the_arrays_not_yet_built():
+    ts = uniform_graph(2000, out=4)
+    edges = ts.num_edges
+    assert edges == 8000
+    per_buchi = EXPLICIT_BYTES_PER_PRODUCT_STATE * 2000 + EXPLICIT_BYTES_PER_SLOT * edges
+    assert explicit_estimate(ts, 5) == 5 * per_buchi + SYSTEM_ARRAY_BYTES_PER_EDGE * edges
+    denser = uniform_graph(2000, out=8)  # the same states, twice the edges: the product's edges double
+    assert explicit_estimate(denser, 5) - explicit_estimate(ts, 5) == (5 * EXPLICIT_BYTES_PER_SLOT
+                                                                       + SYSTEM_ARRAY_BYTES_PER_EDGE) * 8000
+    _ = ts.arrays  # built once: a second plan of the same system does not pay for them again
+    assert explicit_estimate(ts, 5) == 5 * per_buchi
+    # the measured peaks the constants were fitted above (bytes per product state, engine_choice's comment)
+    for successors, measured in ((3, 64), (6, 88), (12, 261), (24, 372)):
+        assert EXPLICIT_BYTES_PER_PRODUCT_STATE + EXPLICIT_BYTES_PER_SLOT * successors >= measured
+
+
+def test_beyond_the_sure_fit_the_machine_is_read_and_the_reason_names_both_figures(monkeypatch):
+    import symplan.memory
+
+    ts = uniform_graph(5000)
+    both = ("explicit", "symbolic")
+    per_buchi = EXPLICIT_BYTES_PER_PRODUCT_STATE * ts.num_states + EXPLICIT_BYTES_PER_SLOT * ts.num_edges
+    big = SURELY_FITS // per_buchi + 1  # Büchi states that push the estimate past SURELY_FITS
+    need = explicit_estimate(ts, big)
+    assert need > SURELY_FITS >= explicit_estimate(ts, 7)
+    reads: list[int] = []
+
+    def machine(amount: int | None):
+        def read() -> int | None:
+            reads.append(1)
+            return amount
+        return read
+
+    monkeypatch.setattr(symplan.memory, "address_space_limit", lambda: None)  # pinned: whatever ulimit the run has
+    monkeypatch.setattr(symplan.memory, "available_memory", machine(need))
+    assert choose(ts, 7, "suffix", loaded=both).engine == "explicit" and not reads  # under the sure fit: not read
+    # under an address-space limit the machine is read even below the sure fit: the limit may be far smaller
+    monkeypatch.setattr(symplan.memory, "address_space_limit", lambda: 2**30)
+    monkeypatch.setattr(symplan.memory, "available_memory", machine(explicit_estimate(ts, 7) - 1))
+    limited = choose(ts, 7, "suffix", loaded=both)
+    assert limited.engine == "symbolic" and reads and "would not fit" in limited.reason
+    monkeypatch.setattr(symplan.memory, "address_space_limit", lambda: None)
+    reads.clear()
+    monkeypatch.setattr(symplan.memory, "available_memory", machine(need))
+    roomy = choose(ts, big, "suffix", loaded=both)
+    assert roomy.engine == "explicit" and reads and roomy.reason.endswith(" available")
+    monkeypatch.setattr(symplan.memory, "available_memory", machine(need - 1))
+    short = choose(ts, big, "suffix", loaded=both)
+    assert short.engine == "symbolic" and f"{ts.num_states * big:,} product states" in short.reason
+    monkeypatch.setattr(symplan.memory, "available_memory", machine(None))  # unreadable: the assumed amount
+    unknown = choose(ts, big, "suffix", loaded=both)
+    assert unknown.engine == ("explicit" if need <= ASSUMED_AVAILABLE else "symbolic")
+    assert "GB assumed available" in unknown.reason
+
+
+def test_available_memory_is_the_machine_s_capped_by_an_address_space_limit():
+    import subprocess
+    import sys
+
+    from symplan.memory import available_memory
+
+    free = available_memory()
+    assert free is None or free > 0
+    code = ("import resource; from symplan.memory import available_memory; "
+            "resource.setrlimit(resource.RLIMIT_AS, (2**31, 2**31)); print(available_memory())")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
+    capped = int(out.stdout)
+    assert 0 < capped < 2**31  # the limit less what the interpreter has mapped already
+    assert free is None or capped <= free
 
 
 def test_the_testbed_goes_to_the_engine_that_starts_faster_unless_the_explicit_one_is_loaded():
