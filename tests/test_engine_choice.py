@@ -57,7 +57,8 @@ def test_a_uniform_random_graph_goes_to_the_explicit_engine_while_its_product_fi
     need = explicit_estimate(ts, 7)
     fits = choose(ts, 7, "suffix", loaded=both, available=need)
     assert fits.engine == "explicit"
-    assert fits.reason == f"explicit system, 35,000 product states, est. {round(need / 1e6)} MB of {round(need / 1e6)} MB available"
+    mb = round(need / 1e6)
+    assert fits.reason == f"explicit system, 35,000 product states, est. {mb} MB of {mb} MB available"
     short = choose(ts, 7, "suffix", loaded=both, available=need - 1)
     assert short.engine == "symbolic" and "35,000 product states" in short.reason
     assert "available: the explicit product would not fit" in short.reason
