@@ -17,7 +17,8 @@ load, lots density 1/4, the grid missions; ``grid-ts``: the same grid built by n
 ``symplan.systems.grid_ts``, for sizes whose state-by-state build would not fit), converts it
 to arrays outside the clock, then runs the engine's ``solve`` (``--engine``: explicit, or
 symbolic on the same system, for the comparison) and records the growth of the process's peak
-RSS during it, per product state and per reachable product state, and the whole process's peak.
+RSS during it, per product state and per reachable product state, and the whole process's peak,
+beside the estimate of that growth ``auto`` makes from the sizes alone.
 A row runs under ``--timeout`` seconds (build included) and an address-space limit of
 ``--memory-mb`` (a row over either is printed as such, not run on).
 """
@@ -66,6 +67,15 @@ def instance(family: str, n: int, mission: str, out: int = 3) -> tuple[object, o
     return random_system(n, 1 + n, out, 5, 0.1, family), translate(parse(case["formula"])), parse("u1 | u2")
 
 
+def _estimate(system: object, buchi_states: int) -> float:
+    """``auto``'s prediction of the engine's share (the arrays are built already), or NaN in code without it."""
+    try:
+        from symplan.engine_choice import explicit_estimate
+    except ImportError:
+        return float("nan")
+    return explicit_estimate(system, buchi_states)  # type: ignore[arg-type]
+
+
 def child(row: str, engine: str) -> dict[str, object]:
     import importlib
 
@@ -73,6 +83,7 @@ def child(row: str, engine: str) -> dict[str, object]:
     family, size, mission, *out = row.split(":")
     system, automaton, pi = instance(family, int(size), mission, *map(int, out))
     _ = system.arrays, system.integer_weights  # type: ignore[attr-defined]  # the caller's share
+    estimate = _estimate(system, automaton.num_states)  # type: ignore[attr-defined]
     before = peak_mb()
     cpu = time.process_time()
     lasso = solve(system, automaton, pi, "suffix")
@@ -84,7 +95,7 @@ def child(row: str, engine: str) -> dict[str, object]:
     return {"row": row, "states": states, "buchi": automaton.num_states,  # type: ignore[attr-defined]
             "product": full, "reachable": reachable, "cost": str(lasso.cost), "cpu_s": cpu,
             "procedure": lasso.stats.get("procedure") or lasso.stats.get("method"), "grown_mb": grown / 2**20,
-            "before_mb": before, "peak_mb": peak,
+            "before_mb": before, "peak_mb": peak, "estimate_mb": estimate / 2**20,
             "bytes_per_product_state": grown / full,
             "bytes_per_reachable_state": None if reachable is None else grown / max(1, reachable)}
 
@@ -111,8 +122,8 @@ def main() -> None:
           f"load average {', '.join(f'{x:.1f}' for x in os.getloadavg())}; engine {args.engine}, "
           f"timeout {args.timeout} s, address space {args.memory_mb} MB")
     print("| system | states | Büchi | product states | reachable | procedure | C | solve CPU s | peak growth MB "
-          "| bytes / product state | bytes / reachable state | RSS peak before / after MB |")
-    print("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|")
+          "| bytes / product state | bytes / reachable state | RSS peak before / after MB | auto's estimate MB |")
+    print("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
     for row in args.rows.split(","):
         cmd = [sys.executable, str(Path(__file__)), "--child", row, "--engine", args.engine]
         start = time.perf_counter()
@@ -132,7 +143,7 @@ def main() -> None:
         print(f"| {r['row']} | {r['states']:,} | {r['buchi']} | {r['product']:,} | {reach} "
               f"| {r['procedure']} | {r['cost']} | {r['cpu_s']:.2f} | {r['grown_mb']:.0f} "
               f"| {r['bytes_per_product_state']:.0f} | {per_reach} "
-              f"| {r['before_mb']:.0f} / {r['peak_mb']:.0f} |", flush=True)
+              f"| {r['before_mb']:.0f} / {r['peak_mb']:.0f} | {r['estimate_mb']:.0f} |", flush=True)
 
 
 if __name__ == "__main__":

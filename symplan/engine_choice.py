@@ -77,9 +77,10 @@ ENGINE_CHOICES = (AUTO, "symbolic", "explicit")
 #: product state (|Q| × |B|) plus ``EXPLICIT_BYTES_PER_SLOT`` per product *slot* (a system edge ×
 #: a Büchi state, |E| × |B|: what the product's edges grow with). Fitted above the peaks measured
 #: (``benchmarks/explicit_product_bytes.py``; benchmarks/README.md, "Explicit systems beyond a
-#: fixed product"): per product state, uniform graphs with 3 successors 61–64 (10⁵ and 2·10⁶
-#: states, mission D), 6 successors 88, 12 successors 158 (D) and 261 (A), 24 successors 372
-#: (3·10⁴ states); the 1024² grid as an explicit system 54 (mission D, 29 M product states).
+#: fixed product"): per product state, uniform graphs with 3 successors 46–64 (10⁵, 2·10⁶ and
+#: 4·10⁶ states, mission D), 6 successors 88, 12 successors 158 (D) and 261 (A), 24 successors
+#: 372 (3·10⁴ states); road grids as explicit systems (out-degree just under 3) 54 at 1024²
+#: (mission D, 29 M product states), 62–67 at 256² and 82 at 512² (mission A), measured before.
 #: 30 + 20 × the mean out-degree covers each of them: 90 at 3 successors, 270 at 12, 510 at 24.
 EXPLICIT_BYTES_PER_PRODUCT_STATE = 30
 EXPLICIT_BYTES_PER_SLOT = 20
