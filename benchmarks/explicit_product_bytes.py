@@ -18,7 +18,8 @@ load, lots density 1/4, the grid missions; ``grid-ts``: the same grid built by n
 to arrays outside the clock, then runs the engine's ``solve`` (``--engine``: explicit, or
 symbolic on the same system, for the comparison) and records the growth of the process's peak
 RSS during it, per product state and per reachable product state, and the whole process's peak,
-beside the estimate of that growth ``auto`` makes from the sizes alone.
+beside the estimate of that growth ``auto`` makes from the sizes alone, and what ``auto`` would
+choose for the row on this machine.
 A row runs under ``--timeout`` seconds (build included) and an address-space limit of
 ``--memory-mb`` (a row over either is printed as such, not run on).
 """
@@ -76,12 +77,21 @@ def _estimate(system: object, buchi_states: int) -> float:
     return explicit_estimate(system, buchi_states)  # type: ignore[arg-type]
 
 
+def _choice(system: object, buchi_states: int) -> str:
+    """What ``engine="auto"`` picks for the row on this machine now, and why."""
+    from symplan.engine_choice import choose
+
+    made = choose(system, buchi_states, "suffix", loaded=("explicit", "symbolic"))
+    return f"{made.engine} ({made.reason})"
+
+
 def child(row: str, engine: str) -> dict[str, object]:
     import importlib
 
     solve = importlib.import_module(f"symplan.{engine}").solve
     family, size, mission, *out = row.split(":")
     system, automaton, pi = instance(family, int(size), mission, *map(int, out))
+    choice = _choice(system, automaton.num_states)  # type: ignore[attr-defined]  # as a plan would, arrays unbuilt
     _ = system.arrays, system.integer_weights  # type: ignore[attr-defined]  # the caller's share
     estimate = _estimate(system, automaton.num_states)  # type: ignore[attr-defined]
     before = peak_mb()
@@ -96,6 +106,7 @@ def child(row: str, engine: str) -> dict[str, object]:
             "product": full, "reachable": reachable, "cost": str(lasso.cost), "cpu_s": cpu,
             "procedure": lasso.stats.get("procedure") or lasso.stats.get("method"), "grown_mb": grown / 2**20,
             "before_mb": before, "peak_mb": peak, "estimate_mb": estimate / 2**20,
+            "auto": choice,
             "bytes_per_product_state": grown / full,
             "bytes_per_reachable_state": None if reachable is None else grown / max(1, reachable)}
 
@@ -124,6 +135,7 @@ def main() -> None:
     print("| system | states | Büchi | product states | reachable | procedure | C | solve CPU s | peak growth MB "
           "| bytes / product state | bytes / reachable state | RSS peak before / after MB | auto's estimate MB |")
     print("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+    choices = []
     for row in args.rows.split(","):
         cmd = [sys.executable, str(Path(__file__)), "--child", row, "--engine", args.engine]
         start = time.perf_counter()
@@ -144,6 +156,9 @@ def main() -> None:
               f"| {r['procedure']} | {r['cost']} | {r['cpu_s']:.2f} | {r['grown_mb']:.0f} "
               f"| {r['bytes_per_product_state']:.0f} | {per_reach} "
               f"| {r['before_mb']:.0f} / {r['peak_mb']:.0f} | {r['estimate_mb']:.0f} |", flush=True)
+        choices.append(f"- {r['row']}: auto → {r['auto']}")
+    print("\n".join(["", "`auto` on these systems (read before the solve, the system's arrays not yet built):",
+                     *choices]))
 
 
 if __name__ == "__main__":

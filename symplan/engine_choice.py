@@ -25,10 +25,11 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    explicit engine was the faster one on every family measured — uniform random graphs
    (13–60×), geometric road maps (5–12×), road grids written as JSON (falling with size: 8.8× at
    32², 5.9× at 64², 4.7× at 128², 2.6× at 256², mission D; 7.9× at 512², mission A) — and
-   beyond any fixed product it still finishes where the symbolic engine does not: 2·10⁶ uniform
-   states × 12 Büchi states (24 M product states) in 59 s, the 1024² grid as an explicit system
-   × 7 (29 M) in 31 s, while the symbolic engine was stopped at 300 s on both (at 10⁶ uniform
-   states, mission A, at 900 s). So memory alone decides: ``explicit_estimate`` is the engine's
+   beyond any fixed product it stays so: 2·10⁶ uniform states × 12 Büchi states (24 M product
+   states) in 59 s CPU and 4·10⁶ (48 M) in 125 s, where the symbolic engine was stopped at
+   300 s (at 10⁶ states, mission A, at 900 s); the 1024² grid as an explicit system × 7 (29 M)
+   in 31 s against the symbolic engine's 164 s (benchmarks/README.md, "Explicit systems beyond
+   a fixed product"). So memory alone decides: ``explicit_estimate`` is the engine's
    peak growth predicted from sizes known before planning — ``EXPLICIT_BYTES_PER_PRODUCT_STATE``
    × |Q|·|B| plus ``EXPLICIT_BYTES_PER_SLOT`` × |E|·|B| (the product's edges grow with the
    system's out-degree) plus the system's arrays if not yet built — and it is weighed against

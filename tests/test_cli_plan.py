@@ -191,7 +191,9 @@ def test_default_engine_is_auto_and_says_what_it_chose(capsys):
     doc = json.loads(out)
     assert (doc["engine"], doc["engine_choice"], doc["engine_reason"], doc["cost"]) == ("symbolic", "given", None, 7)
     code, out, err = run(capsys, "plan", FIG2, "-f", MISSION, "--pi", "upload")
-    assert code == 0 and "(auto: " in out and "16 product states <=" in out
+    # the start-up rule while the explicit engine is not imported, else the memory estimate
+    assert code == 0 and "(auto: " in out
+    assert "16 product states <= 10,000: the symbolic" in out or "16 product states, est. 1 MB" in out
 
 
 def test_a_fresh_process_plans_the_testbed_with_the_engine_that_starts_faster():

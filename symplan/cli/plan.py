@@ -28,9 +28,9 @@ def add(p: argparse.ArgumentParser) -> None:
                    help="the mission as a Büchi automaton (HOA v1, or a SPIN never claim) instead of --formula")
     p.add_argument("--engine", choices=ENGINE_CHOICES, default="auto",
                    help="auto (default): the engine measured faster for this system — on a system file symbolic "
-                        "up to 10,000 product states (it starts sooner), explicit beyond while its estimated memory fits "
-                        "what the machine has available (and with --cost average), else symbolic; the output names "
-                        "the engine that ran and why")
+                        "up to 10,000 product states (it starts sooner), explicit beyond while its estimated memory "
+                        "fits what the machine has available (and with --cost average), else symbolic; the output "
+                        "names the engine that ran and why")
     p.add_argument("--cost", choices=COST_MODES, default="suffix",
                    help="suffix: minimize C (eq. 2, default); run: C' (eq. 5); lex: C' among the runs minimizing C; "
                         "average: the long-run average time between successive pi's (explicit engine)")
