@@ -34,11 +34,11 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    × |Q|·|B| plus ``EXPLICIT_BYTES_PER_SLOT`` × |E|·|B| (the product's edges grow with the
    system's out-degree) plus the system's arrays if not yet built — and it is weighed against
    ``symplan.memory.available_memory()`` (the machine's available memory, capped by an
-   address-space limit; ``ASSUMED_AVAILABLE`` where neither can be read). An estimate up to
-   ``SURELY_FITS`` goes to the explicit engine without reading the machine's memory, unless the
-   process has an address-space limit (``ulimit -v``), which may be far smaller (so a small
-   plan's reason does not change from run to run); the symbolic engine is chosen only when the
-   estimate exceeds what is available, and the reason says both figures;
+   address-space limit; ``ASSUMED_AVAILABLE`` where neither can be read). The symbolic engine
+   is chosen only when the estimate exceeds what is available; the reason names both figures.
+   An estimate up to ``SURELY_FITS`` goes to the explicit engine without reading the machine's
+   memory, so a small plan's reason is the same on every run — unless the process has an
+   address-space limit (``ulimit -v``), which may be far smaller and is always weighed;
 5. except that a small system (explicit, or a grid of rule 2; product ≤ ``STARTUP_PRODUCT``)
    goes to the symbolic engine while the explicit one is not yet imported: importing it costs ~0.4 s CPU more
    (scipy.sparse; 0.52 s against 0.13 s for the symbolic engine, whole ``python -c "import …"``),
