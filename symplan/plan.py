@@ -147,8 +147,9 @@ def plan(
         infinitely often — any other run has infinite cost — so the automaton need not say GF π.
     engine : ``"auto"`` (the default: the engine ``symplan.engine_choice`` predicts faster for
         this system and automaton — on explicit systems symbolic up to 10,000 product states
-        while the explicit engine is not imported yet (it starts sooner), explicit up to 2
-        million and for cost average, symbolic beyond; engine options only one engine takes,
+        while the explicit engine is not imported yet (it starts sooner), explicit beyond while
+        its estimated memory fits what is available and for cost average, symbolic otherwise;
+        engine options only one engine takes,
         such as ``method="seg"``, choose that engine; ``Plan.engine_choice`` says why),
         ``"symbolic"`` (BDDs) or ``"explicit"`` (the paper's Algorithms 1–2).
     cost : ``"suffix"`` minimizes C (eq. 2), ``"run"`` C′ (eq. 5), ``"lex"`` C′ among the
