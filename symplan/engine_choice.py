@@ -83,6 +83,9 @@ ENGINE_CHOICES = (AUTO, "symbolic", "explicit")
 #: 372 (3·10⁴ states); road grids as explicit systems (out-degree just under 3) 54 at 1024²
 #: (mission D, 29 M product states), 62–67 at 256² and 82 at 512² (mission A), measured before.
 #: 30 + 20 × the mean out-degree covers each of them: 90 at 3 successors, 270 at 12, 510 at 24.
+#: Not counted: the pair table's searches (procedure ``pairs``, which the engine picks only once
+#: the product is built) keep their own budgets beside it (``chunk_bytes``, ``max_pairs``: 88 MB on
+#: the 32² grid's 28,672 product states); every row above 10⁶ product states ran ``fixpoint``.
 EXPLICIT_BYTES_PER_PRODUCT_STATE = 30
 EXPLICIT_BYTES_PER_SLOT = 20
 #: Bytes per edge of the arrays a ``WeightedTS`` builds for the explicit engine on first use
