@@ -118,10 +118,16 @@ class Buchi:
     def accepts_lasso(self, prefix: list[frozenset[str]], cycle: list[frozenset[str]]) -> bool:
         """Tell whether the automaton accepts the word ``prefix · cycle^ω``.
 
-        Used by tests and the online monitor; the planners never call it. States of the
-        product of B with the lasso's positions; accept iff a reachable cycle of that finite
-        graph, inside the loop part, passes an accepting state.
+        The verifiers' (``symplan.verify``) and the online monitor's question; the planners never
+        call it. Nodes are the pairs (automaton state, position in the lasso) reachable from the
+        initial states; the word is accepted iff a cycle among the nodes at loop positions passes
+        an accepting state, i.e. some strongly connected component of them holds an accepting
+        node and an edge (Tarjan's algorithm, ``components.sccs``: linear in the nodes and
+        edges, so a large automaton against a long cycle is checked in one pass, not one search
+        per accepting node).
         """
+        from .components import sccs
+
         if not cycle:
             raise ValueError("a lasso needs a non-empty cycle")
         word = list(prefix) + list(cycle)
@@ -130,31 +136,24 @@ class Buchi:
         def nxt(i: int) -> int:
             return i + 1 if i + 1 < n else p
 
+        number: dict[tuple[int, int], int] = {}  # loop nodes, numbered as found
         start = [(s, 0) for s in sorted(self.initial)]
         seen = set(start)
         stack = list(start)
         while stack:
             s, i = stack.pop()
+            if i >= p:
+                number[(s, i)] = len(number)
             for t in self.successors(s, word[i]):
                 v = (t, nxt(i))
                 if v not in seen:
                     seen.add(v)
                     stack.append(v)
-        loop_nodes = {v for v in seen if v[1] >= p}
-        succ = {
-            v: [(t, nxt(v[1])) for t in self.successors(v[0], word[v[1]])] for v in loop_nodes
-        }
-        # An accepting node lies on a cycle iff it reaches itself.
-        for v in loop_nodes:
-            if v[0] not in self.accepting:
-                continue
-            stack, reach = list(succ[v]), set()
-            while stack:
-                u = stack.pop()
-                if u == v:
-                    return True
-                if u in reach:
-                    continue
-                reach.add(u)
-                stack.extend(succ[u])
-        return False
+        nodes = list(number)
+        succ = [[number[(t, nxt(i))] for t in self.successors(s, word[i])] for s, i in nodes]
+        comp = sccs(len(nodes), succ)
+        size = [0] * (max(comp, default=-1) + 1)
+        for c in comp:
+            size[c] += 1
+        return any(s in self.accepting and (size[comp[v]] > 1 or v in succ[v])
+                   for v, (s, _) in enumerate(nodes))
