@@ -86,16 +86,19 @@ def test_far_lots_grid_the_optimum_grows_with_the_grid():
         assert KEY[mode](got) == KEY[mode](ref) and got.cost > 2 * n, mode
 
 
-@pytest.mark.parametrize("mode", MODES)
-def test_the_optimum_beyond_every_ball_beats_a_worse_cycle_inside_them(mode):
-    # an upload cycle of cost 6 at the start; past a chain longer than the largest ball, one of cost 2
+def _optimum_beyond_every_ball():
+    """An upload cycle of cost 6 at the start; past a chain longer than the largest ball, one of cost 2."""
     far = RADII[-1] + 20
     states, edges = chain(far)
     states |= {"n": ("upload",), "m": (), "f": ("upload",), "g": ()}
     edges += [("c0", "n", 1), ("n", "m", 3), ("m", "n", 3), (f"c{far - 1}", "f", 1), ("f", "g", 1),
               ("g", "f", 1)]
-    ts = system(states, edges, "c0")
-    automaton = gf_all("upload")
+    return system(states, edges, "c0"), gf_all("upload")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_optimum_beyond_every_ball_beats_a_worse_cycle_inside_them(mode):
+    ts, automaton = _optimum_beyond_every_ball()
     got = solve(ts, automaton, UPLOAD, mode, method="counter")
     ref = explicit_solve(ts, automaton, UPLOAD, mode)
     assert (got.cost, got.cost_run) == (ref.cost, ref.cost_run) == (2, 2)
@@ -202,18 +205,12 @@ def test_the_glance_budget_changes_no_answer(monkeypatch, glance, block):
 @pytest.mark.parametrize("glance", [0, 10_000])
 @pytest.mark.parametrize("mode", MODES)
 def test_the_optimum_beyond_every_ball_is_found_whatever_the_glance(monkeypatch, glance, mode):
-    # as above: the cycle of cost 2 lies past every ball, a worse one of cost 6 inside them; with
-    # no glance the whole graph is asked at the end, with an unlimited one the glance finds it
+    # the cycle of cost 2 lies past every ball, a worse one of cost 6 inside them; with no glance
+    # the whole graph is asked at the end, with an unlimited one the glance finds it
     import symplan.symbolic.counter as counter
 
     monkeypatch.setattr(counter, "GLANCE_IMAGES", glance)
-    far = RADII[-1] + 20
-    states, edges = chain(far)
-    states |= {"n": ("upload",), "m": (), "f": ("upload",), "g": ()}
-    edges += [("c0", "n", 1), ("n", "m", 3), ("m", "n", 3), (f"c{far - 1}", "f", 1), ("f", "g", 1),
-              ("g", "f", 1)]
-    ts = system(states, edges, "c0")
-    automaton = gf_all("upload")
+    ts, automaton = _optimum_beyond_every_ball()
     got = solve(ts, automaton, UPLOAD, mode, method="counter")
     assert (got.cost, got.cost_run) == (2, 2)
     check_lasso(ts, automaton, UPLOAD, got)
