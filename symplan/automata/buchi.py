@@ -116,44 +116,10 @@ class Buchi:
         return hit
 
     def accepts_lasso(self, prefix: list[frozenset[str]], cycle: list[frozenset[str]]) -> bool:
-        """Tell whether the automaton accepts the word ``prefix · cycle^ω``.
+        """Tell whether the automaton accepts the word ``prefix · cycle^ω`` (``lasso.accepts_lasso``).
 
-        The verifiers' (``symplan.verify``) and the online monitor's question; the planners never
-        call it. Nodes are the pairs (automaton state, position in the lasso) reachable from the
-        initial states; the word is accepted iff a cycle among the nodes at loop positions passes
-        an accepting state, i.e. some strongly connected component of them holds an accepting
-        node and an edge (Tarjan's algorithm, ``components.sccs``: linear in the nodes and
-        edges, so a large automaton against a long cycle is checked in one pass, not one search
-        per accepting node).
+        The verifiers' and the online monitor's question; the planners never call it.
         """
-        from .components import sccs
+        from .lasso import accepts_lasso
 
-        if not cycle:
-            raise ValueError("a lasso needs a non-empty cycle")
-        word = list(prefix) + list(cycle)
-        p, n = len(prefix), len(word)
-
-        def nxt(i: int) -> int:
-            return i + 1 if i + 1 < n else p
-
-        number: dict[tuple[int, int], int] = {}  # loop nodes, numbered as found
-        start = [(s, 0) for s in sorted(self.initial)]
-        seen = set(start)
-        stack = list(start)
-        while stack:
-            s, i = stack.pop()
-            if i >= p:
-                number[(s, i)] = len(number)
-            for t in self.successors(s, word[i]):
-                v = (t, nxt(i))
-                if v not in seen:
-                    seen.add(v)
-                    stack.append(v)
-        nodes = list(number)
-        succ = [[number[(t, nxt(i))] for t in self.successors(s, word[i])] for s, i in nodes]
-        comp = sccs(len(nodes), succ)
-        size = [0] * (max(comp, default=-1) + 1)
-        for c in comp:
-            size[c] += 1
-        return any(s in self.accepting and (size[comp[v]] > 1 or v in succ[v])
-                   for v, (s, _) in enumerate(nodes))
+        return accepts_lasso(sorted(self.initial), self.successors, self.accepting, prefix, cycle)

@@ -81,35 +81,10 @@ class LDBA:
         return show(st[1]) if st[0] == "S" else f"({show(st[1])}|{show(st[2])})"  # type: ignore[misc]
 
     def accepts_lasso(self, prefix: list[frozenset[str]], cycle: list[frozenset[str]]) -> bool:
-        """Tell whether the word ``prefix · cycle^ω`` is accepted (for tests: the planners never call it)."""
-        word = list(prefix) + list(cycle)
-        p, n = len(prefix), len(word)
+        """Tell whether the word ``prefix · cycle^ω`` is accepted (``lasso.accepts_lasso``; planners never call it)."""
+        from .lasso import accepts_lasso
 
-        def nxt(i: int) -> int:
-            return i + 1 if i + 1 < n else p
-
-        def succ(v: tuple[int, int]) -> list[tuple[int, int]]:
-            return [(t, nxt(v[1])) for t in self.successors(v[0], word[v[1]])]
-
-        seen = {(self.initial, 0)}
-        stack = [(self.initial, 0)]
-        while stack:
-            for u in succ(stack.pop()):
-                if u not in seen:
-                    seen.add(u)
-                    stack.append(u)
-        for v in seen:
-            if v[1] < p or v[0] not in self.accepting:
-                continue
-            todo, reach = succ(v), set()
-            while todo:
-                u = todo.pop()
-                if u == v:
-                    return True
-                if u not in reach:
-                    reach.add(u)
-                    todo.extend(succ(u))
-        return False
+        return accepts_lasso([self.initial], self.successors, self.accepting, prefix, cycle)
 
 
 def _accepting_components(nba: Buchi) -> dict[int, frozenset[int]]:

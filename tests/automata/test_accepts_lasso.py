@@ -1,4 +1,4 @@
-"""``Buchi.accepts_lasso`` (the verifiers' acceptance check) against a direct search of the lasso's product."""
+"""``accepts_lasso`` (the verifiers' acceptance check, ``symplan.automata.lasso``) against a direct search of the lasso's product."""
 
 from __future__ import annotations
 
