@@ -1,4 +1,4 @@
-"""``accepts_lasso`` (the verifiers' acceptance check, ``symplan.automata.lasso``) against a direct search of the lasso's product."""
+"""``symplan.automata.lasso.accepts_lasso`` (every plan's acceptance check) against a direct search."""
 
 from __future__ import annotations
 
