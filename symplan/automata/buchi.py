@@ -116,45 +116,10 @@ class Buchi:
         return hit
 
     def accepts_lasso(self, prefix: list[frozenset[str]], cycle: list[frozenset[str]]) -> bool:
-        """Tell whether the automaton accepts the word ``prefix · cycle^ω``.
+        """Tell whether the automaton accepts the word ``prefix · cycle^ω`` (``lasso.accepts_lasso``).
 
-        Used by tests and the online monitor; the planners never call it. States of the
-        product of B with the lasso's positions; accept iff a reachable cycle of that finite
-        graph, inside the loop part, passes an accepting state.
+        The verifiers' and the online monitor's question; the planners never call it.
         """
-        if not cycle:
-            raise ValueError("a lasso needs a non-empty cycle")
-        word = list(prefix) + list(cycle)
-        p, n = len(prefix), len(word)
+        from .lasso import accepts_lasso
 
-        def nxt(i: int) -> int:
-            return i + 1 if i + 1 < n else p
-
-        start = [(s, 0) for s in sorted(self.initial)]
-        seen = set(start)
-        stack = list(start)
-        while stack:
-            s, i = stack.pop()
-            for t in self.successors(s, word[i]):
-                v = (t, nxt(i))
-                if v not in seen:
-                    seen.add(v)
-                    stack.append(v)
-        loop_nodes = {v for v in seen if v[1] >= p}
-        succ = {
-            v: [(t, nxt(v[1])) for t in self.successors(v[0], word[v[1]])] for v in loop_nodes
-        }
-        # An accepting node lies on a cycle iff it reaches itself.
-        for v in loop_nodes:
-            if v[0] not in self.accepting:
-                continue
-            stack, reach = list(succ[v]), set()
-            while stack:
-                u = stack.pop()
-                if u == v:
-                    return True
-                if u in reach:
-                    continue
-                reach.add(u)
-                stack.extend(succ[u])
-        return False
+        return accepts_lasso(sorted(self.initial), self.successors, self.accepting, prefix, cycle)
