@@ -23,7 +23,10 @@ from .fixpoints import reachable
 from .layout import BUCHI, Layout
 from .manager import Manager
 
-__all__ = ["Product", "acceptance_stages"]
+__all__ = ["Product", "acceptance_stages", "ARRIVAL_SPLIT_NODES"]
+
+#: the arrival sets' nodes, at most this many times the union's, for the one-image split (``Product.arrival_weights``)
+ARRIVAL_SPLIT_NODES = 2
 
 
 class Product:
@@ -96,8 +99,9 @@ class Product:
         images a set once through ``step`` and splits the image by T_w instead of imaging it
         once per weight (``dial.CostLayers.expand``). So on road grids, where a weight is the
         length of the road just driven: the union ``step`` has 261 nodes against 209–344 for
-        each of the four partitions (far lots 64²). With one weight, or edges of several weights
-        into one state (unstructured systems, the testbed), ``None``. Computed on first use.
+        each of the four partitions (far lots 64²). With one weight, edges of several weights
+        into one state (unstructured systems, the testbed), or arrival sets larger than
+        ``ARRIVAL_SPLIT_NODES`` times the union (aperiodic grids), ``None``. Computed on first use.
         """
         if not self._arrivals_asked:
             self._arrivals_asked = True
@@ -111,7 +115,12 @@ class Product:
                     seen |= t
                     into[w] = t
                 else:
-                    self._arrival_weights = into
+                    # the split pays where the T_w are small beside the union (periodic grids and far
+                    # lots: 1.2–1.4× its nodes); where they are irregular tables (aperiodic grids:
+                    # 2.9–7×) the ite's cost more than the images they save (256², pair table,
+                    # mission D: 1.50 s against 0.95 s)
+                    if self.mgr.shared_nodes(into.values()) <= ARRIVAL_SPLIT_NODES * len(self.step):
+                        self._arrival_weights = into
         return self._arrival_weights
 
     # -- images ---------------------------------------------------------------------------

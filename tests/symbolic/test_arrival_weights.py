@@ -119,3 +119,13 @@ def test_a_cost_expanded_twice_keeps_both_images():
         search.expand(y, 0)
         layers.append(dict(search.pending))
     assert layers[0] == layers[1] and len(layers[0]) > 1
+
+
+def test_irregular_arrival_sets_keep_one_image_per_weight():
+    # drawn road lengths: the sets each weight leads into are irregular tables over a coordinate,
+    # larger than the union they would split (the ite's would cost more than the images saved)
+    m = mission("D")
+    p = product_of(grid_encoding(grid_spec(128, length_period=None)), translate(specification(m.formula, m.pi)), m.pi)
+    into = [p.mgr.exist(p.layout.cur_vars, r) for r in p.parts.values()]
+    assert all(a & b == p.mgr.false for i, a in enumerate(into) for b in into[i + 1:])  # decided by the target
+    assert p.arrival_weights is None
