@@ -80,8 +80,10 @@ class Product:
         self.acceptance_stages = acceptance_stages(automaton, layout) if system.components > 1 else ()
         self.pi = formula_bdd(bdd, pi, label) & valid & ~silent
         #: nodes of the per-weight partitions, shared nodes once: what the cost-layered searches image
+        #: (but the forward ones where the arrival state decides the weight: ``arrival_weights``)
         self.relation_nodes = mgr.shared_nodes(parts.values())
-        #: nodes of their union ``step``: what the unit-step fixpoints (fair states, reachability) image
+        #: nodes of their union ``step``: what the unit-step fixpoints (fair states, reachability)
+        #: image, and the forward cost-layered searches where ``arrival_weights`` splits their images
         self.step_nodes = len(step)
         #: the partitions' nodes one by one (a node shared by two weights counts twice)
         self.partition_nodes = sum(len(r) for r in parts.values())
