@@ -17,7 +17,7 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one as fast or
    faster from 64² on (1.1–1.5× at 64², 1.5–1.9× at 128², 3.1–5.4× at 256², 8.7–16× at 512²;
    missions A, B, D, F, with the coordinates in blocks from 128²); far lots, the crossover
-   between 64² and 128² (115,000 and 197,000 product states: the constant's comment);
+   between 32² and 64² (28,672 and 49,152 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit whenever its
@@ -109,12 +109,13 @@ STARTUP_PRODUCT = 10_000
 GRID_EXPLICIT_STATES = 4_096
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
 #: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. First solves,
-#: explicit build included, same runs (benchmarks/README.md, "Far lots"): at 64² the explicit
-#: engine was 1.6× faster on mission A (49,152 product states) and 2.0× on D (114,688); at 128²
-#: 1.2× slower on A (196,608) and 1.8× on D (458,752), and slower still beyond (2.4–4.9× at
-#: 256²–512²). The symbolic engine's time grows with the optimal cost (~N cost layers), the
-#: explicit one's with the product (~N²), so the crossover lies between those two products.
-FAR_LOTS_PRODUCT_LIMIT = 150_000
+#: explicit build included, same runs (benchmarks/README.md, "Far lots"): at 32² the explicit
+#: engine was 1.7–2.4× faster (12,288 and 28,672 product states, missions A and D); at 64² the
+#: symbolic engine was 1.25–1.6× faster on D (114,688) and within ±15 % on A (49,152; explicit
+#: / symbolic 0.85–0.97 in eight rounds), and 2–9.5× faster from 128² on. The symbolic engine's
+#: time grows with the optimal cost (~N cost layers), the explicit one's with the product (~N²),
+#: so the crossover lies between 32² and 64².
+FAR_LOTS_PRODUCT_LIMIT = 32_768
 #: The product (states × Büchi states) up to which an irregular grid goes to the explicit engine: the
 #: explicit engine's work follows the product, the symbolic engine's on these grids hardly the
 #: automaton (mission F's 14 Büchi states cost it about what D's 7 do). This bound admits 32² with up

@@ -197,22 +197,23 @@ def test_a_grid_that_does_not_repeat_goes_to_the_explicit_engine_while_small():
     assert choose(grid_encoding(grid_spec(32, seed=0, length_period=32)), d, "suffix", loaded=both).engine == "explicit"
     assert choose(grid_encoding(grid_spec(64, seed=0, length_period=8)), d, "suffix", loaded=both).engine == "symbolic"
     # far lots: a lot pattern as large as the grid, explicit while the product is at most FAR_LOTS_PRODUCT_LIMIT
-    # (the measured crossover lies between 64², explicit faster on A and D, and 128², symbolic faster on both)
+    # (the measured crossover lies between 32², explicit faster on A and D, and 64², symbolic as fast on A
+    # and faster on D)
     a = translate(specification(mission("A").formula, mission("A").pi)).num_states
-    far = grid_spec(64, seed=0, period=64, density="0.00001")
+    far = grid_spec(32, seed=0, period=32, density="0.00001")
     assert len(far.pattern) == 2
     for buchi in (a, d):
         choice = choose(grid_encoding(far), buchi, "suffix", loaded=both)
-        assert choice.engine == "explicit" and "lot pattern of period 64" in choice.reason
+        assert choice.engine == "explicit" and "lot pattern of period 32" in choice.reason
     far = grid_encoding(far)
     assert far.num_states * d <= FAR_LOTS_PRODUCT_LIMIT
     f = FAR_LOTS_PRODUCT_LIMIT // far.num_states + 1  # Büchi states that push its product past the limit
     over = choose(far, f, "suffix", loaded=both)
     assert over.engine == "symbolic" and f"product states > {FAR_LOTS_PRODUCT_LIMIT:,}" in over.reason
-    far128 = grid_encoding(grid_spec(128, seed=0, period=128, density="0.00001"))
+    far64 = grid_encoding(grid_spec(64, seed=0, period=64, density="0.00001"))
     for buchi in (a, d):
-        assert far128.num_states * buchi > FAR_LOTS_PRODUCT_LIMIT
-        assert choose(far128, buchi, "suffix", loaded=both).engine == "symbolic"
+        assert far64.num_states * buchi > FAR_LOTS_PRODUCT_LIMIT
+        assert choose(far64, buchi, "suffix", loaded=both).engine == "symbolic"
     # 512² far lots as the benchmark builds them (grid_spec caps the period: the pattern is replaced)
     far512 = replace(grid_spec(512, seed=0), period=512, pattern=((0, 0, 3, "gather"), (511, 511, 0, "upload")))
     assert choose(grid_encoding(far512), a, "suffix", loaded=both).engine == "symbolic"
