@@ -19,7 +19,7 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    missions A, B, D, F, with the coordinates in blocks from 128²); far lots, the crossover
    between 32² and 64² (28,672 and 49,152 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
-   → symbolic: the symbolic engine was 3.4–4.6× faster on periodic grids of 64² and 41–48× at 256²;
+   → symbolic: the symbolic engine was 5.9–12× faster on periodic grids of 64² and 43–120× at 256²;
 4. an explicit system (a ``WeightedTS``: JSON, roads TOML, networkx) → explicit whenever its
    product is predicted to fit in the memory available, else symbolic. On explicit systems the
    explicit engine was the faster one on every family measured — uniform random graphs
