@@ -303,6 +303,7 @@ class CounterSearch:
                     self.costs[stage] = ExactCosts(self.product, region)
                 if g.domains.get(stage) is None:
                     g.domains[stage] = g.domain(self.costs[stage].upto(g.tau))
+                    self.mgr.observe(g.domains[stage])  # the probes' largest sets (stats)
                 g.budget = limit
                 try:
                     data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
@@ -331,6 +332,7 @@ class CounterSearch:
                 ball |= ring
             self.ball_rings = self.reach.rings[:radius + 1]
             self.balls.append(self.fair & ball)
+            self.mgr.observe(self.balls[-1])
         if stage < len(self.balls):
             return self.balls[stage]
         return None if self._whole() else self.fair

@@ -58,3 +58,26 @@ def test_autoref_managers_are_released_without_reference_cycles():
         assert gc.collect() == 0
     finally:
         gc.enable()
+
+
+def test_the_counter_reports_its_probes_domains_among_the_largest_sets(monkeypatch):
+    # the counter procedure's largest sets are its probes' domains (the counter states a π-state
+    # reaches), not the W it ends with: largest_set_nodes must cover every domain it built
+    import symplan.symbolic.counter as counter
+    from symplan.symbolic.grid_encoding import grid_encoding
+    from symplan.systems.grid import grid_spec
+    from symplan.workloads.grid_missions import mission
+
+    built: list[int] = []
+    domain = counter.CounterGraph.domain
+
+    def recorded(self, layers):
+        u = domain(self, layers)
+        built.append(len(u))
+        return u
+
+    monkeypatch.setattr(counter.CounterGraph, "domain", recorded)
+    m = mission("D")
+    lasso = solve(grid_encoding(grid_spec(16, seed=5, length_period=None)), translate(specification(m.formula, m.pi)),
+                  m.pi, method="counter")
+    assert built and lasso.stats["largest_set_nodes"] >= max(built)
