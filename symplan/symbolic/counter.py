@@ -20,28 +20,15 @@ walks ~τ rings, and the integer search probes many times where the table probes
 costs).
 
 Each probe looks near the initial states first: W(τ) inside the *ball* of the states the initial
-ones reach in 16, then 64 steps (the reachability search the probes share, grown that far), then
-*glances* at all fair states, then tries the ball of 256 steps, and only then asks among all fair
-states to the end. A fair cycle inside a ball is one of the whole graph, so the answer stays
-exact; where the optimum's cycles are common a small ball holds them, and the probe that holds
-costs a fraction of the global fixpoint (measured 0.2 s against 6.5 s on a 512×512 aperiodic
-grid, mission D at its optimum). The glance is the global fixpoint cut off after
-``GLANCE_IMAGES`` images: below the optimum the counter graph is shallow — paths die within a
-few steps of their π-state — and the refuting fixpoint ends in a handful of rings (11 images on
-every aperiodic grid measured), while one that holds walks W's depth (28–826). So a glance
-that ends proves the probe false (or true) for the whole graph, and one cut off says a W is
-likely there, which the larger ball finds for less. The search (``CounterSearch.least``) climbs
-— thresholds growing by a quarter, at least 1 — with the balls and the glance only, and the
-glances that end are exact failures: on aperiodic grids every threshold below the optimum is
-refuted on the way up, so the first probe that holds in a ball is the optimum, and no global
-fixpoint runs to the end. Where a glance is cut off below the optimum, the search walks down
-from the first holding probe asking every stage, and the first failure below proves the
-optimum. The glance pays where the global sets are small BDDs (road grids with irregular
-lengths, whose coordinates sit in blocks: a ring of the search around the start is larger there
-than the global refuting fixpoint, 0.3 s of rings to reach 256 steps against 0.02 s at 512²);
-with the coordinates interleaved the balls are small and a cut-off glance costs up to
-``GLANCE_IMAGES`` images of the whole graph (the numbers in benchmarks/README.md, "Aperiodic
-grids: the coordinates' order and the glance").
+ones reach in 16, then 64, then 256 steps (the reachability search the probes share, grown that
+far), and only then among all fair states. A fair cycle inside a ball is one of the whole graph,
+so the answer stays exact; a ball is a small BDD (a diamond of a grid), so where the optimum's
+cycles are common the probe that holds costs a fraction of the global fixpoint (measured 0.2 s
+against 6.5 s on a 512×512 aperiodic grid, mission D at its optimum). A probe that fails pays
+its balls and then the global fixpoint, so the search (``CounterSearch.least``) first climbs
+inside the balls only — thresholds growing by a quarter, at least 1 — until a ball holds, then
+walks down from there asking every stage: the first failure below proves the optimum, and is
+the only global probe that fails.
 
 The witness comes from the counter graph itself (``lasso_in``): a fewest-step path from a start
 to the nearest F-state of W(τ), then back to it inside W(τ) — onion rings, no segment expansion.
@@ -55,7 +42,7 @@ The cost modes use it as the pair-table search does (``solve``):
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from ..errors import Infeasible
 from .bitvec import Vec, bits_for
@@ -69,11 +56,6 @@ __all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "pre
 
 #: the balls' radii in steps (module docstring), then every fair state
 RADII = (16, 64, 256)
-#: the balls asked before the glance at every fair state (``CounterSearch.staged``)
-CLIMB_BALLS = 2
-#: the images of the counter graph (``CounterGraph.pre``) the glance may take (0: no glance): a
-#: refuting fixpoint took 11 on every aperiodic grid measured, one that holds 28–826
-GLANCE_IMAGES = 16
 
 #: the rule's threshold on relation nodes per squared state bit (``prefers_counter``)
 IRREGULAR = 6
@@ -106,19 +88,6 @@ def prefers_counter(relation_nodes: int, state_bits: int, components: int = 1) -
     (8×8 0.3 against 1.8 s, 64×64 0.9 against 68 s, 256×256 2.5 against 56 s).
     """
     return relation_nodes >= IRREGULAR * state_bits * state_bits or components >= TEAM_COMPONENTS
-
-
-class OverBudget(Exception):
-    """A glance (``CounterGraph.budget``) ran out of images before its fixpoint ended."""
-
-
-def _visits(balls_only: bool) -> list[tuple[int, int | None]]:
-    """Return the stages a probe asks, in order, each with its image budget (None: no limit)."""
-    glance = len(RADII)  # every fair state
-    order: list[tuple[int, int | None]] = [(s, None) for s in range(CLIMB_BALLS)]
-    order += [(glance, GLANCE_IMAGES)] if GLANCE_IMAGES > 0 else []  # 0: no glance
-    order += [(s, None) for s in range(CLIMB_BALLS, len(RADII))]
-    return order if balls_only else order + [(glance, None)]
 
 
 class Handover(Exception):
@@ -159,14 +128,8 @@ class CounterGraph:
         self.nxt_vars = tuple(lay.nxt_vars) + k1.bits
         self.cur_to_nxt = {**lay.cur_to_nxt, **dict(zip(k.bits, k1.bits))}
         self.nxt_to_cur = {b: a for a, b in self.cur_to_nxt.items()}
-        #: images ``pre`` may still take (``OverBudget`` past them), None for no limit
-        self.budget: int | None = None
 
     def pre(self, x: Any) -> Any:
-        if self.budget is not None:
-            if self.budget <= 0:
-                raise OverBudget()
-            self.budget -= 1
         mgr, y = self.mgr, self.mgr.let(self.cur_to_nxt, x)
         return mgr.and_exists(y, self.advance, self.nxt_vars) | mgr.and_exists(y, self.reset, self.nxt_vars)
 
@@ -271,7 +234,7 @@ class CounterSearch:
         #: the balls of RADII built so far (fair states only), and the rings they hold
         self.balls: list[Any] = []
         #: per stage (the balls, then every fair state), its exact-cost layers
-        self.costs: dict[int, ExactCosts] = {}
+        self.costs: list[ExactCosts] = []
         self.ball_rings: list[Any] = []
 
     def graph(self, tau: int) -> CounterGraph:
@@ -281,78 +244,54 @@ class CounterSearch:
         return g
 
     def staged(self, question: StagePredicate) -> Callable[..., Any]:
-        """Return the predicate that asks ``question`` stage by stage (module docstring): balls, then every fair state.
+        """Return the predicate that asks ``question`` in each ball, then among all fair states (module docstring).
 
-        The stages are visited in the order of ``_visits``: the first ``CLIMB_BALLS`` balls, a
-        *glance* at every fair state (at most ``GLANCE_IMAGES`` images of the counter graph),
-        the larger balls, then every fair state without a limit. Its data is (stage, the
-        question's data), the stage numbered by region (balls by radius, every fair state
-        last); a warm start (a larger threshold's data) is used by the stages up to its own,
-        whose regions hold its W. With ``balls_only`` the last, unlimited visit is skipped;
-        ``exact`` then says whether a ``None`` answer is final (a ball held every reachable
-        state, or the glance finished).
+        Its data is (stage, the question's data); a warm start (a larger threshold's data) is used
+        by the stages up to its own, whose regions hold its W. With ``balls_only`` the last stage
+        is skipped unless a ball already holds every reachable state; ``exact`` then says whether
+        a ``None`` answer is final.
         """
         def holds(g: CounterGraph, warm: Any, balls_only: bool = False) -> Any:
             self.exact = False
-            for stage, limit in _visits(balls_only):
-                region = self._region(stage)
-                if region is None:  # the balls so far hold every reachable state: the answer is final
-                    self.exact = True
+            for stage, region in enumerate(self._regions()):
+                if balls_only and stage == len(RADII):
                     return None
-                if stage not in self.costs:
-                    self.costs[stage] = ExactCosts(self.product, region)
+                if stage == len(self.costs):
+                    self.costs.append(ExactCosts(self.product, region))
                 if g.domains.get(stage) is None:
                     g.domains[stage] = g.domain(self.costs[stage].upto(g.tau))
                     self.mgr.observe(g.domains[stage])  # the probes' largest sets (stats)
-                g.budget = limit
-                try:
-                    data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
-                except OverBudget:
-                    continue  # deep: likely a W here, which a larger ball finds for less
-                finally:
-                    g.budget = None
+                data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
                 if data is not None:
                     return stage, data
-                if stage == len(RADII):  # every fair state asked, to the end
-                    self.exact = True
-                    return None
+            self.exact = True
             return None
         return holds
 
-    def _region(self, stage: int) -> Any:
-        """Return the region of ``stage`` (ball ``stage``, grown on demand, or every fair state), or None.
-
-        None when a ball built so far already holds every reachable state (a larger region adds none).
-        """
-        while len(self.balls) <= stage < len(RADII) and not self._whole():
-            radius = RADII[len(self.balls)]
-            self.reach.grow_to(radius)
-            ball = self.balls[-1] if self.balls else self.mgr.false
-            for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
-                ball |= ring
-            self.ball_rings = self.reach.rings[:radius + 1]
-            self.balls.append(self.fair & ball)
-            self.mgr.observe(self.balls[-1])
-        if stage < len(self.balls):
-            return self.balls[stage]
-        return None if self._whole() else self.fair
-
-    def _whole(self) -> bool:
-        """Tell whether the largest ball built holds every reachable state."""
-        return bool(self.balls) and self.reach.complete and len(self.reach.rings) <= RADII[len(self.balls) - 1] + 1
+    def _regions(self) -> Iterator[Any]:
+        for stage, radius in enumerate(RADII):
+            if stage == len(self.balls):
+                self.reach.grow_to(radius)
+                ball = self.balls[-1] if self.balls else self.mgr.false
+                for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
+                    ball |= ring
+                self.ball_rings = self.reach.rings[:radius + 1]
+                self.balls.append(self.fair & ball)
+                self.mgr.observe(self.balls[-1])
+            yield self.balls[stage]
+            if len(self.reach.rings) <= radius + 1 and self.reach.complete:
+                return  # the ball holds every reachable state: the answer is final
+        yield self.fair
 
     def least(self, question: StagePredicate, lower: int, upper: int, handover: int | None) -> tuple[int, Any, Any]:
         """Return ``(τ, graph, data)`` for the least τ ≥ ``lower`` where ``question`` holds.
 
-        Upward, the probes ask the balls and the glance only (``staged``'s ``balls_only``: no
-        global fixpoint to its end) until one holds: an upper bound; a glance or ball that
-        settles the answer for the whole graph makes a failure exact. Downward from the upper
-        bound, past the last exact failure, each probe asks every stage, and the first that
+        Upward, the probes ask inside the balls only (cheap whether they hold or not) until one
+        holds: an upper bound. Downward from it, each probe asks every stage, and the first that
         fails proves the optimum — one global probe below the optimum instead of one per
-        threshold tried (1024×1024 aperiodic grid, mission D, interleaved coordinates: τ = 1,
-        2, 3 took 0.3, 1.7 and 4.1 s globally). When no ball holds within ``HANDOVER_PROBES``
-        probes, ``Handover(handover)`` if ``handover`` is given, else the staged search upward
-        (``least_integer_threshold``).
+        threshold tried (1024×1024 aperiodic grid, mission D: τ = 1, 2, 3 took 0.3, 1.7 and 4.1
+        s globally). When no ball holds within ``HANDOVER_PROBES`` probes, ``Handover(handover)``
+        if ``handover`` is given, else the staged search upward (``least_integer_threshold``).
         """
         holds = self.staged(question)
         counters = self.mgr.counters
