@@ -1,21 +1,15 @@
-"""Aperiodic road grids: the symbolic engine with the coordinates interleaved or in blocks, with and without the glance.
+"""Aperiodic road grids: the symbolic engine with the coordinates interleaved or in blocks, same run, several seeds.
 
     .venv/bin/python benchmarks/aperiodic_order.py [--sizes 128,256,512,1024] [--missions A,B,D,F]
-        [--glance IMAGES] [--timeout 300]
+        [--seeds 0,1,2] [--timeout 300]
 
-Every road length of these grids is drawn on its own (``auto_grids.py --length-period 0``). Each
-row times ``symplan.symbolic.solve`` (default method; CPU seconds, best of 3 while a run takes
-under a second, the grid built outside the clock) four ways, each in its own child process,
-back to back so they see the same load:
-
-    interleaved       x and y interleaved, no glance (``GridEncoding.blocked`` off,
-                      ``counter.GLANCE_IMAGES = 0``): the engine before both changes
-    + glance          interleaved, with the glance at every fair state
-    blocked           x's bits above y's, no glance
-    blocked + glance  both: the default from ``BLOCKED_FROM`` on
-
-The optimum must agree in all four (the script stops otherwise). Prints one Markdown table with
-each cell's method and the ratio of the first column to the last.
+Every road length of these grids is drawn on its own (``auto_grids.py --length-period 0``), and
+each seed draws another grid (its lengths and lots; 0 is the seed of every other table). Each row
+times ``symplan.symbolic.solve`` (default method; CPU seconds, best of 3 while a run takes under
+a second, the grid built outside the clock) with x and y interleaved and with x's bits above y's
+(``GridEncoding.blocked``, forced on or off for the row by ``BLOCKED_FROM``), each in its own child
+process, back to back so they see the same load. The optimum must agree (the script stops
+otherwise). Prints one Markdown table with each cell's method and the ratio interleaved / blocked.
 """
 
 from __future__ import annotations
@@ -34,11 +28,9 @@ import json, sys, time
 sys.path.insert(0, {here!r})
 from auto_runner import _instance
 import symplan.symbolic as S
-import symplan.symbolic.counter as counter
 import symplan.symbolic.grid_encoding as ge
 req = json.loads(sys.argv[1])
 ge.BLOCKED_FROM = 1 if req["blocked"] else 1 << 60
-counter.GLANCE_IMAGES = req["glance"]
 system, view, automaton, formula, pi = _instance(req)
 best, spent = float("inf"), 0.0
 for _ in range(3):
@@ -49,45 +41,34 @@ for _ in range(3):
     if spent > 1.0:
         break
 print(json.dumps({{"cpu_s": best, "cost": str(lasso.cost), "method": lasso.stats.get("method"),
-                  "relation_nodes": lasso.stats.get("relation_nodes")}}))
+                  "coordinates": lasso.stats.get("coordinates")}}))
 """
-
-
-
-def ways(glance: int) -> tuple[tuple[str, bool, int], ...]:
-    """Return the four columns: (name, blocked, glance images)."""
-    return (("interleaved", False, 0), ("+ glance", False, glance), ("blocked", True, 0),
-            ("blocked + glance", True, glance))
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="128,256,512,1024")
     ap.add_argument("--missions", default="A,B,D,F")
+    ap.add_argument("--seeds", default="0", help="grid seeds, one row each")
     ap.add_argument("--timeout", type=float, default=300)
-    ap.add_argument("--glance", type=int, default=None, help="the glance's images (default: the engine's)")
     args = ap.parse_args()
-    if args.glance is None:
-        from symplan.symbolic.counter import GLANCE_IMAGES
-        args.glance = GLANCE_IMAGES
-    columns = ways(args.glance)
-    head = ["N", "mission", *(w[0] + " s" for w in columns), "interleaved / blocked + glance", "optimum"]
+    head = ["N", "seed", "mission", "interleaved s", "blocked s", "interleaved / blocked", "optimum"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for n in (int(x) for x in args.sizes.split(",")):
+    for n, seed in ((int(x), int(s)) for x in args.sizes.split(",") for s in args.seeds.split(",")):
         for mission in args.missions.split(","):
             cells, runs = [], []
-            for _, blocked, glance in columns:
-                req = {"family": "grid", "n": n, "mission": mission, "length_period": 0,
-                       "blocked": blocked, "glance": glance}
+            for blocked in (False, True):
+                req = {"family": "grid", "n": n, "seed": seed, "mission": mission, "length_period": 0,
+                       "blocked": blocked}
                 r = run_in_tree(CHILD.format(here=str(HERE)), json.dumps(req), ROOT, args.timeout)
                 runs.append(r)
                 cells.append(f"{r['cpu_s']:.2f} ({r['method']})" if r["status"] == "ok" else r["status"])
             costs = {r["cost"] for r in runs if r["status"] == "ok"}
             if len(costs) > 1:
-                raise SystemExit(f"the optima differ at {n}² mission {mission}: {runs}")
-            first, last = runs[0], runs[-1]
+                raise SystemExit(f"the optima differ at {n}² seed {seed} mission {mission}: {runs}")
+            first, last = runs
             ratio = f"{first['cpu_s'] / last['cpu_s']:.1f}×" if first["status"] == last["status"] == "ok" else "—"
-            lines.append("| " + " | ".join([str(n), mission, *cells, ratio, next(iter(costs), "—")]) + " |")
+            lines.append("| " + " | ".join([str(n), str(seed), mission, *cells, ratio, next(iter(costs), "—")]) + " |")
             print(lines[-1], flush=True)
     print("\n".join(lines))
 

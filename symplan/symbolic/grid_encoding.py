@@ -32,11 +32,12 @@ at least ``BLOCKED_FROM`` intersections on its longer side, all of x's bits go a
 or relation that joins both — the relation per weight, the states a given cost away from a lot
 — is a product of the two: interleaved, its nodes multiply (a subfunction per pair of partial
 x and y), blocked, they add (x's decisions, then y's). Measured on aperiodic grids
-(benchmarks/README.md, "Aperiodic grids: the coordinates' order and the glance"): the relation
-54k → 7.6k nodes at 512² (mission D); whole solves, with the counter procedure's glance, in
-blocks against interleaved without it: 1.4–2.5× faster at 128², 1.3–4.2× at 256², 2.2–9× at
-512², 4.4–15× at 1024², 7–46× at 2048² (CPU seconds, same runs, missions A, B, D, F; A gains
-least); at 64² a tie (0.8–2.3×, cells of 0.04–0.18 s).
+(benchmarks/README.md, "Aperiodic grids: the coordinates' order"): the relation 54k → 7.6k
+nodes at 512² (mission D); whole solves in blocks against interleaved, CPU seconds, same runs,
+missions A and D over eight seeds: 1.5–5.5× faster at 512², 8–20× at 2048², but 0.7–2.0× at
+128², where the interleaved order's small balls around the start are worth about as much as
+the smaller length tables (and on seed 0 the blocked order let the explicit engine overtake on
+missions B, D, F); at 256² the two tied on seed 0. Hence ``BLOCKED_FROM`` = 256.
 """
 
 from __future__ import annotations
@@ -55,7 +56,7 @@ __all__ = ["GridEncoding", "grid_encoding", "FEW_LOTS", "BLOCKED_FROM"]
 FEW_LOTS = 4
 #: Intersections on the longer side from which a grid whose road lengths do not repeat puts all
 #: of x's bits above all of y's (module docstring, "Where the coordinates sit")
-BLOCKED_FROM = 128
+BLOCKED_FROM = 256
 
 
 class GridEncoding(SystemEncoding):
