@@ -194,20 +194,27 @@ def test_sigterm_kills_every_child_and_prints_the_finished_rows(tmp_path, extra)
     with subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
                           cwd=ROOT) as proc:
         deadline = time.monotonic() + 120
-        # Wait for the first row, and for a worker of a large grid to be running.
+        # Wait for the first row, and for a worker of a large grid to be running. Either large grid
+        # will do: with two workers the 128 row can finish within one poll of /proc (its plan takes
+        # a few tenths of a second), and waiting for it alone then waited out the deadline.
+        def large_worker() -> list[int]:
+            return [p for p in marked(mark) if "bench_worker" in cmdline(p)
+                    and ('"grid": 128' in cmdline(p) or '"grid": 256' in cmdline(p))]
+
         while time.monotonic() < deadline and not (
-                rows_file.exists() and rows_file.read_text().strip()
-                and any('"grid": 128' in cmdline(p) for p in marked(mark))):
+                rows_file.exists() and rows_file.read_text().strip() and large_worker()):
             time.sleep(0.05)
-        workers = [p for p in marked(mark) if "bench_worker" in cmdline(p)]
-        assert workers, "no benchmark worker was running"
+        assert large_worker(), "no benchmark worker of a large grid was running"
         proc.send_signal(signal.SIGTERM)
         out, err = proc.communicate(timeout=60)
     assert proc.returncode == 143  # 128 + SIGTERM
     doc = json.loads(out)
     assert doc["status"] == "terminated" and "SIGTERM" in doc["message"]
-    assert [r["grid"] for r in doc["rows"]] == [4] and doc["rows"][0]["status"] == "ok"
-    assert [json.loads(line)["grid"] for line in rows_file.read_text().splitlines()] == [4]
-    assert err.strip().splitlines()[-1].startswith("symplan: error: terminated by SIGTERM; 1 of 3 rows finished")
+    # the rows finished before the signal, in grid order: 4, perhaps 128, never 256 (still running)
+    grids = [r["grid"] for r in doc["rows"]]
+    assert grids in ([4], [4, 128]) and all(r["status"] == "ok" for r in doc["rows"])
+    assert [json.loads(line)["grid"] for line in rows_file.read_text().splitlines()] == grids
+    assert err.strip().splitlines()[-1].startswith(
+        f"symplan: error: terminated by SIGTERM; {len(grids)} of 3 rows finished")
     time.sleep(0.2)
     assert marked(mark) == []  # no worker, nor anything else, outlived the command
