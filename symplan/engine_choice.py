@@ -68,10 +68,10 @@ if TYPE_CHECKING:
     from .systems.grid import GridSpec
     from .systems.ts import WeightedTS
 
-__all__ = ["Choice", "choose", "solve", "explicit_estimate", "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES",
-           "FAR_LOTS_PRODUCT_LIMIT", "GRID_PRODUCT_LIMIT", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES"]
-__all__ += ["EXPLICIT_BYTES_PER_PRODUCT_STATE", "EXPLICIT_BYTES_PER_SLOT", "SYSTEM_ARRAY_BYTES_PER_EDGE",  # rule 4
-            "SURELY_FITS", "ASSUMED_AVAILABLE"]
+__all__ = ["Choice", "choose", "solve", "explicit_estimate", "explicit_form", "grid_repeats", "AUTO", "ENGINE_CHOICES",
+           "STARTUP_PRODUCT", "GRID_EXPLICIT_STATES", "FAR_LOTS_PRODUCT_LIMIT", "GRID_PRODUCT_LIMIT",
+           "EXPLICIT_BYTES_PER_PRODUCT_STATE", "EXPLICIT_BYTES_PER_SLOT", "SYSTEM_ARRAY_BYTES_PER_EDGE",
+           "SURELY_FITS", "ASSUMED_AVAILABLE"]
 
 AUTO = "auto"
 #: What ``--engine`` and ``engine=`` accept.

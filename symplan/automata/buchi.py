@@ -12,6 +12,7 @@ from functools import cached_property
 
 from ..errors import ModelError
 from ..ltl.syntax import BOOLEAN, FALSE, Formula, Prop, evaluate
+from .lasso import accepts_lasso as lasso_accepted
 
 __all__ = ["Buchi", "Edge", "unique_names"]
 
@@ -120,6 +121,4 @@ class Buchi:
 
         The verifiers' and the online monitor's question; the planners never call it.
         """
-        from .lasso import accepts_lasso
-
-        return accepts_lasso(sorted(self.initial), self.successors, self.accepting, prefix, cycle)
+        return lasso_accepted(sorted(self.initial), self.successors, self.accepting, prefix, cycle)

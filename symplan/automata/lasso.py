@@ -38,21 +38,22 @@ def accepts_lasso(initial: Iterable[S], successors: Callable[[S, frozenset[str]]
     def nxt(i: int) -> int:
         return i + 1 if i + 1 < n else p
 
-    number: dict[tuple[S, int], int] = {}  # the loop nodes, numbered as found
+    out: dict[tuple[S, int], list[tuple[S, int]]] = {}  # the loop nodes' successors, in the order found
     start = [(s, 0) for s in initial]
     seen = set(start)
     stack = list(start)
     while stack:
-        s, i = stack.pop()
+        s, i = u = stack.pop()
+        succ_u = [(t, nxt(i)) for t in successors(s, word[i])]
         if i >= p:
-            number[(s, i)] = len(number)
-        for t in successors(s, word[i]):
-            v = (t, nxt(i))
+            out[u] = succ_u
+        for v in succ_u:
             if v not in seen:
                 seen.add(v)
                 stack.append(v)
-    nodes = list(number)
-    succ = [[number[(t, nxt(i))] for t in successors(s, word[i])] for s, i in nodes]
+    nodes = list(out)
+    number = {v: k for k, v in enumerate(nodes)}
+    succ = [[number[v] for v in out[u]] for u in nodes]
     comp = sccs(len(nodes), succ)
     size = [0] * (max(comp, default=-1) + 1)
     for c in comp:

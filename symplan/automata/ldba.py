@@ -40,6 +40,7 @@ from typing import Iterable
 
 from ..errors import ResourceLimit
 from .buchi import Buchi
+from .lasso import accepts_lasso as lasso_accepted
 
 __all__ = ["LDBA", "SubsetState", "BreakpointState", "to_ldba"]
 
@@ -82,9 +83,7 @@ class LDBA:
 
     def accepts_lasso(self, prefix: list[frozenset[str]], cycle: list[frozenset[str]]) -> bool:
         """Tell whether the word ``prefix · cycle^ω`` is accepted (``lasso.accepts_lasso``; planners never call it)."""
-        from .lasso import accepts_lasso
-
-        return accepts_lasso([self.initial], self.successors, self.accepting, prefix, cycle)
+        return lasso_accepted([self.initial], self.successors, self.accepting, prefix, cycle)
 
 
 def _accepting_components(nba: Buchi) -> dict[int, frozenset[int]]:

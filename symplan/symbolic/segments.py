@@ -69,8 +69,7 @@ class PairTable:
         self.layout = lay = product.layout
         bdd = mgr.bdd
         self.s = s
-        self.region = region
-        #: the forward cost-layered search over items (src, v, flag)
+        #: the forward cost-layered search over items (src, v, flag); it keeps the region
         self.search = SegmentLayers(product, region, forward=True)
         self.flag = self.search.flag
         self.accepting = product.accepting
@@ -102,7 +101,6 @@ class PairTable:
         Exact for a region that holds every state from which a fair S-state is reachable (the fair
         states: a state reaching a fair one is fair): what it cuts leads to no fair cycle.
         """
-        self.region = region
         self.search.restrict(region)
 
     def extend_to(self, bound: int) -> None:
