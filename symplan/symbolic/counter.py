@@ -19,14 +19,25 @@ lengths already make expensive), and loses where the optimum is large (far lots:
 walks ~τ rings, and the integer search probes many times where the table probes its few arrival
 costs).
 
-Each probe looks near the initial states first: W(τ) inside the *ball* of the states the initial
-ones reach in 16, then 64, then 256 steps (the reachability search the probes share, grown that
-far), and only then among all fair states. A fair cycle inside a ball is one of the whole graph,
-so the answer stays exact; a ball is a small BDD (a diamond of a grid), so where the optimum's
-cycles are common the probe that holds costs a fraction of the global fixpoint (measured 0.2 s
-against 6.5 s on a 512×512 aperiodic grid, mission D at its optimum). A probe that fails pays
-its balls and then the global fixpoint, so the search (``CounterSearch.least``) first climbs
-inside the balls only — thresholds growing by a quarter, at least 1 — until a ball holds, then
+Each probe looks near the initial states first: W(τ) inside a region of radius 16, then 64, then
+256 around them, and only then among all fair states. A fair cycle inside a region is one of
+the whole graph, so the answer stays exact, provided a run reaches it — the probe's question
+checks that. The regions are the encoding's *neighbourhoods* when it has them
+(``SystemEncoding.neighbourhood``: on a road grid the box of intersections around the start, two
+range comparisons), else the *balls* of the states the initial ones reach in that many steps
+(the reachability search the probes share, grown that far: one image per step). A region is a
+small BDD, so where the optimum's cycles are common the probe that holds costs a fraction of the
+global fixpoint (measured 0.2 s against 6.5 s on a 512×512 aperiodic grid, mission D at its
+optimum). On grids the boxes pay twice over the balls: growing the ball of 256 steps cost more
+than the rest of the search on some instances (0.6 s of 1.0 s at 512², aperiodic, mission B),
+and a box of radius r holds about twice the ball's states from a corner, so it finds cycles the
+ball misses (1.2–5× faster solves from 128² to 2048², benchmarks/README.md; one seed of eight at
+512² lost 1.3–1.8×: its probes that hold need the largest box, which costs more than the
+smaller ball). A probe's forward search grows at most ``MEET_RINGS`` times the radius into a
+box: a cycle in the box that no run reaches that soon is no answer of the stage (the next one
+decides). A probe that fails pays
+its regions and then the global fixpoint, so the search (``CounterSearch.least``) first climbs
+inside the regions only — thresholds growing by a quarter, at least 1 — until one holds, then
 walks down from there asking every stage: the first failure below proves the optimum, and is
 the only global probe that fails.
 
@@ -52,10 +63,12 @@ from .threshold import bisect_threshold, least_integer_threshold
 from .witness import State, nearest_state, ring_path
 
 __all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "prefers_counter", "RADII",
-           "HANDOVER_PROBES", "IRREGULAR", "TEAM_COMPONENTS"]
+           "HANDOVER_PROBES", "IRREGULAR", "TEAM_COMPONENTS", "MEET_RINGS"]
 
 #: the balls' radii in steps (module docstring), then every fair state
 RADII = (16, 64, 256)
+#: how many times its radius a probe's forward search may grow into a box (``neighbourhood``)
+MEET_RINGS = 4
 
 #: the rule's threshold on relation nodes per squared state bit (``prefers_counter``)
 IRREGULAR = 6
@@ -219,9 +232,9 @@ class ExactCosts:
         return self.layers[:tau + 1]
 
 
-#: a probe's question: (graph, its domain over a stage's region, warm start or None) -> its data
-#: (first item: the W found) or None
-StagePredicate = Callable[[CounterGraph, Any, Any], Any]
+#: a probe's question: (graph, its domain over a stage's region, warm start or None, how many
+#: rings its forward search may grow or None) -> its data (first item: the W found) or None
+StagePredicate = Callable[[CounterGraph, Any, Any, "int | None"], Any]
 
 
 class CounterSearch:
@@ -231,11 +244,13 @@ class CounterSearch:
         self.product, self.mgr, self.fair, self.reach = p, p.mgr, fair, reach
         self.graphs: dict[int, CounterGraph] = {}
         self.parts = CounterParts(p)
-        #: the balls of RADII built so far (fair states only), and the rings they hold
+        #: the regions of RADII built so far (boxes or balls, fair states only), and the rings the balls hold
         self.balls: list[Any] = []
         #: per stage (the balls, then every fair state), its exact-cost layers
         self.costs: list[ExactCosts] = []
         self.ball_rings: list[Any] = []
+        #: per ball, the rings a probe's forward search may grow to reach it (None: no limit)
+        self.meet_rings: list[int | None] = []
 
     def graph(self, tau: int) -> CounterGraph:
         g = self.graphs.get(tau)
@@ -244,11 +259,11 @@ class CounterSearch:
         return g
 
     def staged(self, question: StagePredicate) -> Callable[..., Any]:
-        """Return the predicate that asks ``question`` in each ball, then among all fair states (module docstring).
+        """Return the predicate that asks ``question`` in each region, then among all fair states (module docstring).
 
         Its data is (stage, the question's data); a warm start (a larger threshold's data) is used
         by the stages up to its own, whose regions hold its W. With ``balls_only`` the last stage
-        is skipped unless a ball already holds every reachable state; ``exact`` then says whether
+        is skipped unless a region already holds every fair state a run reaches; ``exact`` then says whether
         a ``None`` answer is final.
         """
         def holds(g: CounterGraph, warm: Any, balls_only: bool = False) -> Any:
@@ -261,7 +276,8 @@ class CounterSearch:
                 if g.domains.get(stage) is None:
                     g.domains[stage] = g.domain(self.costs[stage].upto(g.tau))
                     self.mgr.observe(g.domains[stage])  # the probes' largest sets (stats)
-                data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None)
+                data = question(g, g.domains[stage], warm[1][0] if warm is not None and stage <= warm[0] else None,
+                                self.meet_rings[stage] if stage < len(self.meet_rings) else None)
                 if data is not None:
                     return stage, data
             self.exact = True
@@ -269,28 +285,44 @@ class CounterSearch:
         return holds
 
     def _regions(self) -> Iterator[Any]:
+        p = self.product
         for stage, radius in enumerate(RADII):
             if stage == len(self.balls):
-                self.reach.grow_to(radius)
-                ball = self.balls[-1] if self.balls else self.mgr.false
-                for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
-                    ball |= ring
-                self.ball_rings = self.reach.rings[:radius + 1]
-                self.balls.append(self.fair & ball)
+                box = p.system.neighbourhood(p.layout, radius)
+                if box is not None:
+                    self.balls.append(self.fair & box)
+                    # a run reaches the box's cycles, if at all, in a few times its width (a fair
+                    # cycle out of reach is no answer in this stage, and the next one may have one)
+                    self.meet_rings.append(MEET_RINGS * radius)
+                else:
+                    self.reach.grow_to(radius)
+                    ball = self.balls[-1] if self.balls else self.mgr.false
+                    for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
+                        ball |= ring
+                    self.ball_rings = self.reach.rings[:radius + 1]
+                    self.balls.append(self.fair & ball)
+                    self.meet_rings.append(None)  # a ball's states are reached already
                 self.mgr.observe(self.balls[-1])
             yield self.balls[stage]
-            if len(self.reach.rings) <= radius + 1 and self.reach.complete:
-                return  # the ball holds every reachable state: the answer is final
+            if self._holds_every_fair_state(self.balls[stage]):
+                return  # the answer is final
         yield self.fair
+
+    def _holds_every_fair_state(self, region: Any) -> bool:
+        """Tell whether ``region`` holds every fair state, or every one a run reaches (when that is known)."""
+        if region == self.fair:
+            return True
+        reach = self.reach
+        return reach.complete and reach.reached & self.fair & ~region == self.mgr.false
 
     def least(self, question: StagePredicate, lower: int, upper: int, handover: int | None) -> tuple[int, Any, Any]:
         """Return ``(τ, graph, data)`` for the least τ ≥ ``lower`` where ``question`` holds.
 
-        Upward, the probes ask inside the balls only (cheap whether they hold or not) until one
+        Upward, the probes ask inside the regions only (cheap whether they hold or not) until one
         holds: an upper bound. Downward from it, each probe asks every stage, and the first that
         fails proves the optimum — one global probe below the optimum instead of one per
         threshold tried (1024×1024 aperiodic grid, mission D: τ = 1, 2, 3 took 0.3, 1.7 and 4.1
-        s globally). When no ball holds within ``HANDOVER_PROBES`` probes, ``Handover(handover)``
+        s globally). When no region holds within ``HANDOVER_PROBES`` probes, ``Handover(handover)``
         if ``handover`` is given, else the staged search upward (``least_integer_threshold``).
         """
         holds = self.staged(question)
@@ -389,9 +421,9 @@ def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardS
         give = None if not handover else (-1 if known[0] is None else known[0])
         return search.least(question, lower, upper, give)
 
-    def cycle_reached(g: CounterGraph, domain: Any, warm: Any) -> Any:
+    def cycle_reached(g: CounterGraph, domain: Any, warm: Any, rings: int | None) -> Any:
         w = g.fair(domain, warm)
-        return (w,) if reach.meet(g.s_states(w)) != mgr.false else None
+        return (w,) if reach.meet(g.s_states(w), rings) != mgr.false else None
 
     def project(states: list[CState]) -> list[State]:
         return [v for v, _ in states]
@@ -406,9 +438,9 @@ def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardS
         i = states.index(path[-1])
         return path[:-1], states[i:] + states[:i], (tau, None)
     if cost == "run":
-        def first_visit_in(g: CounterGraph, domain: Any, warm: Any) -> Any:
+        def first_visit_in(g: CounterGraph, domain: Any, warm: Any, rings: int | None) -> Any:
             w = g.fair(domain, warm)
-            hit = first.meet(g.s_states(w))
+            hit = first.meet(g.s_states(w), rings)
             return (w, hit) if hit != mgr.false else None
 
         b, g, (w, hit) = least(first_visit_in, 0)
@@ -419,10 +451,10 @@ def plan(p: Product, cost: str, fair: Any, reach: ForwardSearch, first: ForwardS
     tau, g_star, (w_star,) = least(cycle_reached, 0)
     known[0] = tau  # τ* is exact: a hand-over now starts the pair table's search for C there
 
-    def leads_into(g: CounterGraph, domain: Any, warm: Any) -> Any:
+    def leads_into(g: CounterGraph, domain: Any, warm: Any, limit: int | None) -> Any:
         # rings of the counter graph of b back from the π-states of W(τ*) at k = 0 (k = 0 in both)
         rings = backward_rings(g, w_star & p.pi & g.zero, domain)
-        hit = first.meet(g.s_states(_union(mgr, rings)))
+        hit = first.meet(g.s_states(_union(mgr, rings)), limit)
         return (None, rings, hit) if hit != mgr.false else None
 
     b, g_b, (_, rings, hit) = least(leads_into, tau)

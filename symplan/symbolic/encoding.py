@@ -139,6 +139,18 @@ class SystemEncoding(ABC):
         """
         return 1
 
+    def neighbourhood(self, layout: Layout, radius: int) -> Any:
+        """Return a cheap set of states around the initial ones, about ``radius`` steps across, or ``None``.
+
+        The counter procedure looks for fair cycles near the initial states before it looks
+        among all of them (``counter.CounterSearch``): any region will do for that — a cycle
+        inside it is a cycle of the whole system, and the probe checks that the run reaches it
+        — so an encoding that knows its geometry gives one that costs no image to build (a road
+        grid: the box of intersections around the start). ``None`` (the default): the states the
+        initial ones reach in ``radius`` steps, which cost ``radius`` images of the product.
+        """
+        return None
+
     def valid(self, layout: Layout) -> Any:
         """Return the codes that are states (default: every code of the fields)."""
         return layout.bdd.true

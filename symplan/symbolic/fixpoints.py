@@ -122,12 +122,18 @@ class ForwardSearch:
             self._step()
         return self.reached
 
-    def meet(self, target: Any) -> Any:
-        """Return the reached states inside ``target`` (empty only when no reachable state is there)."""
+    def meet(self, target: Any, rings: int | None = None) -> Any:
+        """Return the reached states inside ``target`` (empty only when no reachable state is there).
+
+        With ``rings``, the search grows no further than that many rings: empty then also means
+        that no state of ``target`` is that near.
+        """
         mgr = self.g.mgr
         if target == mgr.false:
             return target
         while self.reached & target == mgr.false and not self.complete:
+            if rings is not None and len(self.rings) > rings:
+                break
             self._step()
         return self.reached & target
 

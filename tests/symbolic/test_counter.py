@@ -16,6 +16,7 @@ from symplan.errors import Infeasible
 from symplan.explicit import solve as explicit_solve
 from symplan.ltl.translate import translate
 from symplan.symbolic import solve
+from symplan.symbolic.encoding import ExplicitEncoding
 from symplan.symbolic.counter import RADII, prefers_counter
 from symplan.symbolic.grid_encoding import grid_encoding
 from symplan.systems.grid import explicit_system, grid_spec
@@ -177,3 +178,79 @@ def test_the_rule_hands_a_large_optimum_over_to_the_pair_table(mode):
     # asked for by name, the counter searches on to the same optimum
     assert KEY[mode](solve(ts, automaton, UPLOAD, mode, method="counter")) == KEY[mode](ref)
     check_lasso(ts, automaton, UPLOAD, got)
+
+
+# -- neighbourhoods: regions an encoding gives the probes instead of the balls ----------------------
+
+def test_a_grid_neighbourhood_is_the_box_of_intersections_around_the_start():
+    from symplan.symbolic.layout import Layout
+    from symplan.symbolic.manager import Manager
+
+    spec = grid_spec(12, seed=1).with_start(9, 2, 1)
+    enc = grid_encoding(spec)
+    mgr = Manager()
+    lay = Layout(mgr.bdd, enc.fields, 1, bit_order=enc.bit_order)
+    x, y = lay.cur("x"), lay.cur("y")
+    want = mgr.false
+    for xv in range(6, 12):  # 9 ± 3, cut at the grid's edge
+        for yv in range(0, 6):  # 2 ± 3, cut at 0
+            want |= x.eq_const(xv) & y.eq_const(yv)
+    assert enc.neighbourhood(lay, 3) & enc.valid(lay) == want & enc.valid(lay)
+
+
+@pytest.mark.parametrize("name", ["A", "B", "D"])
+@pytest.mark.parametrize("seed, initial", [(0, None), (2, (20, 17, 0))])
+def test_counter_plans_grids_wider_than_the_first_boxes_like_the_explicit_engine(name, seed, initial):
+    # 40×40: the boxes of 16 (from a corner or the middle) hold part of the grid only, so probes
+    # are answered inside them, and a better cycle may lie outside
+    spec = grid_spec(40, seed=seed, length_period=None)
+    if initial is not None:
+        spec = spec.with_start(*initial)
+    m = mission(name)
+    explicit = explicit_system(spec)
+    automaton = translate(specification(m.formula, m.pi))
+    for mode in MODES:
+        got = solve(grid_encoding(spec), automaton, m.pi, mode, method="counter")
+        ref = explicit_solve(explicit, automaton, m.pi, mode)
+        assert KEY[mode](got) == KEY[mode](ref), (name, seed, mode)
+        assert not check(explicit, m.formula, m.pi, got)
+
+
+class _UnreachableNearby(ExplicitEncoding):
+    """An explicit system whose neighbourhood is a better cycle no run reaches, and the start."""
+
+    def __init__(self, ts, near):
+        super().__init__(ts, "given")
+        self.near = near
+
+    def neighbourhood(self, layout, radius):
+        return layout.set_from_indices("q", [self.code[i] for i in self.near])
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_a_better_cycle_in_the_neighbourhood_that_no_run_reaches_is_not_the_answer(mode):
+    # b (upload) loops at 1 inside the neighbourhood but nothing leads to it; the start's cycle costs 5
+    ts = system({"a": ("upload",), "c": (), "b": ("upload",)},
+                [("a", "c", 2), ("c", "a", 3), ("b", "b", 1), ("b", "a", 1)], "a")
+    enc = _UnreachableNearby(ts, [ts.names.index("a"), ts.names.index("b")])
+    got = solve(enc, gf_all("upload"), UPLOAD, mode, method="counter")
+    assert (got.cost, got.cost_run) == (5, 5)
+    check_lasso(ts, gf_all("upload"), UPLOAD, got)
+
+
+def test_a_forward_search_asked_within_some_rings_stops_there():
+    from symplan.symbolic.fixpoints import ForwardSearch
+    from symplan.symbolic.layout import Layout
+    from symplan.symbolic.manager import Manager
+    from symplan.symbolic.product import Product
+
+    states, edges = chain(30)
+    ts = system(states, edges, "c0")
+    enc = ExplicitEncoding(ts, "given")
+    automaton = gf_all("upload")
+    mgr = Manager()
+    p = Product(mgr, Layout(mgr.bdd, enc.fields, automaton.num_states), enc, automaton, UPLOAD)
+    target = p.layout.cur("q").eq_const(20)
+    search = ForwardSearch(p, p.initial)
+    assert search.meet(target, 10) == mgr.false and len(search.rings) == 11
+    assert search.meet(target) != mgr.false and len(search.rings) == 21
