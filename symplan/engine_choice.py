@@ -14,11 +14,10 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    repetition the grid's BDDs grow with its size (a relation term per row and column, or per
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
-   engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one as fast or
-   faster at 64² (1.0–1.4×), the two within 2× of each other at 128²–256² (0.54–3.3×; the
-   explicit engine ahead on three missions of four at 128² in the last two runs, behind on the
-   fourth), and the symbolic one 4.2–13.5× faster at 512² (missions A, B, D, F, with the
-   coordinates in blocks from 256²); far lots, the crossover
+   engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one faster from
+   64² (1.5–2.3× at 64², 1.0–2.3× at 128², 5.3–6.9× at 256²) and 11–19× faster at 512²
+   (missions A, B, D, F; the counter procedure's probes near the start in boxes of
+   intersections, the coordinates in blocks from 256²); far lots, the crossover
    between 32² and 64² (28,672 and 49,152 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 5.9–12× faster on periodic grids of 64² and 43–120× at 256²;
@@ -106,9 +105,9 @@ STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
 #: (rule 2): 32² (4,096 states), where the explicit engine (the grid's build included) was 1.4–1.8×
 #: faster (missions A, B, D, F; 0.01–0.06 s against 0.02–0.09 s). At 64² (16,384 states) the
-#: symbolic engine was as fast or faster (1.0–1.4×); at 128² neither engine led by much on every
-#: mission (0.54–2.2× over two runs), at 256² the symbolic one was 1.0–3.3× faster and at 512²
-#: 4.2–13.5×, its coordinates in blocks from 256² (``GridEncoding.blocked``).
+#: symbolic engine was faster (1.5–2.3×), at 128² 1.0–2.3×, at 256² 5.3–6.9× and at 512² 11–19×
+#: (the counter's probes in boxes of intersections, ``GridEncoding.neighbourhood``; its
+#: coordinates in blocks from 256², ``GridEncoding.blocked``).
 GRID_EXPLICIT_STATES = 4_096
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
 #: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. First solves,
