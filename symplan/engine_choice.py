@@ -17,7 +17,7 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one faster from
    64² (1.5–2.3× at 64², 1.0–2.3× at 128², 5.3–6.9× at 256²) and 11–19× faster at 512²
    (missions A, B, D, F; the counter procedure's probes near the start in boxes of
-   intersections, the coordinates in blocks from 256²); far lots, the crossover
+   intersections, the coordinates in blocks from 128²); far lots, the crossover
    between 32² and 64² (28,672 and 49,152 product states: the constant's comment);
 3. any other structured encoding (a ``SystemEncoding``: a repeating road grid, a larger grid)
    → symbolic: the symbolic engine was 5.9–12× faster on periodic grids of 64² and 43–120× at 256²;
@@ -107,7 +107,7 @@ STARTUP_PRODUCT = 10_000
 #: faster (missions A, B, D, F; 0.01–0.06 s against 0.02–0.09 s). At 64² (16,384 states) the
 #: symbolic engine was faster (1.5–2.3×), at 128² 1.0–2.3×, at 256² 5.3–6.9× and at 512² 11–19×
 #: (the counter's probes in boxes of intersections, ``GridEncoding.neighbourhood``; its
-#: coordinates in blocks from 256², ``GridEncoding.blocked``).
+#: coordinates in blocks from 128², ``GridEncoding.blocked``).
 GRID_EXPLICIT_STATES = 4_096
 #: Product states (states × Büchi states) up to which a grid whose lengths repeat but whose lot
 #: pattern is as large as the grid (far lots, rule 2) goes to the explicit engine. First solves,

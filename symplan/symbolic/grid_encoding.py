@@ -34,10 +34,12 @@ or relation that joins both — the relation per weight, the states a given cost
 x and y), blocked, they add (x's decisions, then y's). Measured on aperiodic grids
 (benchmarks/README.md, "Aperiodic grids: the coordinates' order"): the relation 54k → 7.6k
 nodes at 512² (mission D); whole solves in blocks against interleaved, CPU seconds, same runs,
-missions A and D over eight seeds: 1.5–5.5× faster at 512², 8–20× at 2048², but 0.7–2.0× at
-128², where the interleaved order's small balls around the start are worth about as much as
-the smaller length tables (and on seed 0 the blocked order let the explicit engine overtake on
-missions B, D, F); at 256² the two tied on seed 0. Hence ``BLOCKED_FROM`` = 256.
+missions A and D over eight seeds: 1.5–5.5× faster at 512², 8–20× at 2048². At 128² the two
+orders were a toss-up (0.7–2.0×) while the counter procedure's probes looked near the start in
+balls of reached states, which the interleaved order keeps small; with boxes of intersections
+instead (``neighbourhood``), blocks won every cell at 128² (1.2–2.7×, missions A, B, D, F,
+seeds 0–3, ``benchmarks/aperiodic_order.py``), and at 64² neither order did (0.7–1.9×; in
+blocks the default rule picks the pair table on some of them). Hence ``BLOCKED_FROM`` = 128.
 """
 
 from __future__ import annotations
@@ -56,7 +58,7 @@ __all__ = ["GridEncoding", "grid_encoding", "FEW_LOTS", "BLOCKED_FROM"]
 FEW_LOTS = 4
 #: Intersections on the longer side from which a grid whose road lengths do not repeat puts all
 #: of x's bits above all of y's (module docstring, "Where the coordinates sit")
-BLOCKED_FROM = 256
+BLOCKED_FROM = 128
 
 
 class GridEncoding(SystemEncoding):

@@ -88,7 +88,7 @@ def test_blocked_coordinates_plan_like_the_explicit_grid(monkeypatch, name, n, s
 
 
 @pytest.mark.parametrize("side, length_period, blocked", [
-    (256, None, True), (300, 512, True), (256, 8, False), (128, None, False), (4096, 64, False)])
+    (128, None, True), (300, 512, True), (256, 8, False), (64, None, False), (4096, 64, False)])
 def test_only_large_grids_whose_lengths_do_not_repeat_put_the_coordinates_in_blocks(side, length_period, blocked):
     spec = grid_spec(side, seed=0, length_period=length_period)
     assert grid_encoding(spec).blocked == blocked
