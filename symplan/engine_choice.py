@@ -15,7 +15,7 @@ road grid's periods, the Büchi automaton's state count, the cost mode):
    lot) and the symbolic engine's cost layers with the distance between lots. Measured as first
    solves, the explicit build included (benchmarks/README.md): irregular lengths, the explicit
    engine 1.4–3× faster at 16² and 32² (cells of 0.01–0.09 s), the symbolic one faster from
-   64² (1.5–2.3× at 64², 1.0–2.3× at 128², 5.3–6.9× at 256²) and 11–19× faster at 512²
+   64² (1.5–1.7× at 64², 1.8–3.8× at 128², 4.6–6.1× at 256²) and 13–18× faster at 512²
    (missions A, B, D, F; the counter procedure's probes near the start in boxes of
    intersections, the coordinates in blocks from 128²); far lots, the crossover
    between 32² and 64² (28,672 and 49,152 product states: the constant's comment);
@@ -105,7 +105,7 @@ STARTUP_PRODUCT = 10_000
 #: States up to which a road grid whose road lengths do not repeat goes to the explicit engine
 #: (rule 2): 32² (4,096 states), where the explicit engine (the grid's build included) was 1.4–1.8×
 #: faster (missions A, B, D, F; 0.01–0.06 s against 0.02–0.09 s). At 64² (16,384 states) the
-#: symbolic engine was faster (1.5–2.3×), at 128² 1.0–2.3×, at 256² 5.3–6.9× and at 512² 11–19×
+#: symbolic engine was faster (1.5–1.7×), at 128² 1.8–3.8×, at 256² 4.6–6.1× and at 512² 13–18×
 #: (the counter's probes in boxes of intersections, ``GridEncoding.neighbourhood``; its
 #: coordinates in blocks from 128², ``GridEncoding.blocked``).
 GRID_EXPLICIT_STATES = 4_096
