@@ -147,7 +147,9 @@ class SystemEncoding(ABC):
         inside it is a cycle of the whole system, and the probe checks that the run reaches it
         — so an encoding that knows its geometry gives one that costs no image to build (a road
         grid: the box of intersections around the start). ``None`` (the default): the states the
-        initial ones reach in ``radius`` steps, which cost ``radius`` images of the product.
+        initial ones reach in ``radius`` steps, which cost ``radius`` images of the product. An
+        encoding gives a neighbourhood for every radius or for none, and a larger radius's holds
+        the smaller's: a probe warm-starts the smaller regions from a larger one's answer.
         """
         return None
 
