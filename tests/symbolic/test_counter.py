@@ -103,6 +103,8 @@ def test_the_optimum_beyond_every_ball_beats_a_worse_cycle_inside_them(mode):
     got = solve(ts, automaton, UPLOAD, mode, method="counter")
     ref = explicit_solve(ts, automaton, UPLOAD, mode)
     assert (got.cost, got.cost_run) == (ref.cost, ref.cost_run) == (2, 2)
+    assert got.stats["regions"] == "balls"  # an explicit system has no neighbourhood
+    assert solve(ts, automaton, UPLOAD, mode, method="pairs").stats["regions"] is None
     assert {ts.names[q] for q in got.suffix} == {"f", "g"}
     check_lasso(ts, automaton, UPLOAD, got)
 
@@ -213,6 +215,7 @@ def test_counter_plans_grids_wider_than_the_first_boxes_like_the_explicit_engine
         got = solve(grid_encoding(spec), automaton, m.pi, mode, method="counter")
         ref = explicit_solve(explicit, automaton, m.pi, mode)
         assert KEY[mode](got) == KEY[mode](ref), (name, seed, mode)
+        assert got.stats["regions"] == "neighbourhoods"
         assert not check(explicit, m.formula, m.pi, got)
 
 
