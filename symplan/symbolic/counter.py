@@ -65,7 +65,7 @@ from .witness import State, nearest_state, ring_path
 __all__ = ["CounterGraph", "CounterSearch", "Handover", "lasso_in", "plan", "prefers_counter", "RADII",
            "HANDOVER_PROBES", "IRREGULAR", "TEAM_COMPONENTS", "MEET_RINGS"]
 
-#: the balls' radii in steps (module docstring), then every fair state
+#: the radii of the regions near the start (module docstring), then every fair state
 RADII = (16, 64, 256)
 #: how many times its radius a probe's forward search may grow into a box (``neighbourhood``)
 MEET_RINGS = 4
@@ -244,9 +244,10 @@ class CounterSearch:
         self.product, self.mgr, self.fair, self.reach = p, p.mgr, fair, reach
         self.graphs: dict[int, CounterGraph] = {}
         self.parts = CounterParts(p)
-        #: the regions of RADII built so far (boxes or balls, fair states only), and the rings the balls hold
-        self.balls: list[Any] = []
-        #: per stage (the balls, then every fair state), its exact-cost layers
+        #: the regions near the start built so far, one per radius of RADII (neighbourhoods or balls,
+        #: fair states only), and the rings the balls hold
+        self.near: list[Any] = []
+        #: per stage (the regions near the start, then every fair state), its exact-cost layers
         self.costs: list[ExactCosts] = []
         self.ball_rings: list[Any] = []
         #: per ball, the rings a probe's forward search may grow to reach it (None: no limit)
@@ -268,7 +269,7 @@ class CounterSearch:
         """
         def holds(g: CounterGraph, warm: Any, balls_only: bool = False) -> Any:
             self.exact = False
-            for stage, region in enumerate(self._regions()):
+            for stage, region in enumerate(self._stage_regions()):
                 if balls_only and stage == len(RADII):
                     return None
                 if stage == len(self.costs):
@@ -284,27 +285,29 @@ class CounterSearch:
             return None
         return holds
 
-    def _regions(self) -> Iterator[Any]:
+    def _stage_regions(self) -> Iterator[Any]:
+        """Yield each stage's region: the regions near the start (built on first use), then every fair state."""
         p = self.product
         for stage, radius in enumerate(RADII):
-            if stage == len(self.balls):
+            if stage == len(self.near):
                 box = p.system.neighbourhood(p.layout, radius)
+                self.mgr.counters.regions = "balls" if box is None else "neighbourhoods"  # (stats)
                 if box is not None:
-                    self.balls.append(self.fair & box)
+                    self.near.append(self.fair & box)
                     # a run reaches the box's cycles, if at all, in a few times its width (a fair
                     # cycle out of reach is no answer in this stage, and the next one may have one)
                     self.meet_rings.append(MEET_RINGS * radius)
                 else:
                     self.reach.grow_to(radius)
-                    ball = self.balls[-1] if self.balls else self.mgr.false
+                    ball = self.near[-1] if self.near else self.mgr.false
                     for ring in self.reach.rings[len(self.ball_rings):radius + 1]:
                         ball |= ring
                     self.ball_rings = self.reach.rings[:radius + 1]
-                    self.balls.append(self.fair & ball)
+                    self.near.append(self.fair & ball)
                     self.meet_rings.append(None)  # a ball's states are reached already
-                self.mgr.observe(self.balls[-1])
-            yield self.balls[stage]
-            if self._holds_every_fair_state(self.balls[stage]):
+                self.mgr.observe(self.near[-1])
+            yield self.near[stage]
+            if self._holds_every_fair_state(self.near[stage]):
                 return  # the answer is final
         yield self.fair
 

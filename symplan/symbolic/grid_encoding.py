@@ -148,8 +148,8 @@ class GridEncoding(SystemEncoding):
         them, 0.6 s, on a 512×512 aperiodic grid — more than the rest of the search there).
         """
         x, y, _ = self._vecs(layout, "cur")
-        x0, y0, _ = self.spec.initial
         spec = self.spec
+        x0, y0, _ = spec.initial
         return (x.in_range(max(0, x0 - radius), min(spec.n - 1, x0 + radius))
                 & y.in_range(max(0, y0 - radius), min(spec.m - 1, y0 + radius)))
 

@@ -48,6 +48,8 @@ class Counters:
     fixpoint_iterations: int = 0
     probes: int = 0
     largest_set_nodes: int = 0
+    #: where the counter procedure's probes looked first (``counter.CounterSearch``), else None
+    regions: str | None = None
     seconds: dict[str, float] = field(default_factory=dict)
     phase_images: dict[str, int] = field(default_factory=dict)
 

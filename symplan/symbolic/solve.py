@@ -34,7 +34,7 @@ from ..errors import Infeasible, ModelError
 from ..ltl.syntax import Formula
 from ..result import MAX_GAP_MODES, Lasso
 from ..systems.ts import WeightedTS
-from .counter import RADII, Handover, prefers_counter
+from .counter import Handover, prefers_counter
 from .counter import plan as counter_plan
 from .encoding import ExplicitEncoding, SystemEncoding
 from .fixpoints import ForwardSearch, backward_rings, fair_segment_states, fair_states
@@ -346,9 +346,7 @@ class _Solver:
             "numbering": getattr(enc, "numbering", None),  # an ExplicitEncoding's state codes
             "sources": lay.sources,
             "coordinates": getattr(enc, "coordinates_order", None),  # a road grid's x and y bits
-            # where the counter's probes look first: the encoding's neighbourhoods, or balls of reached states
-            "regions": (("balls" if enc.neighbourhood(lay, RADII[0]) is None else "neighbourhoods")
-                        if self.method == "counter" else None),
+            "regions": counters.regions if self.method == "counter" else None,  # the counter's, near the start
             "bounded_searches": self.segments.searches if self.method == "seg" else 0,
             "relation_nodes": self.p.relation_nodes,
             "step_nodes": self.p.step_nodes,
